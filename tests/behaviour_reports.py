@@ -8,8 +8,8 @@ before it and after it and comparing them (every field but the wall-clock ones):
     python tests/behaviour_reports.py record after/
     python tests/behaviour_reports.py compare before/ after/
 
-The cases run through the ``hand-drake`` command line (so they survive moves of the
-modules inside the package): the default grasp, each mode's default object, the egg,
+The cases run through the command line (``python -m hand_drake.cli``, so they survive
+moves of the modules inside the package and run the ``hand_drake`` first on the path): the default grasp, each mode's default object, the egg,
 the hammer, the Fig. 20 regrasp case (the irregular prism turned 135°) and a 6-trial
 campaign of the default scenario (its rows CSV). ``compare`` exits 1 on any difference.
 """
@@ -33,10 +33,11 @@ GRASP_CASES = {
     "regrasp": "object: {name: irregular_prism, yaw_deg: 135.0}\nprogram: {max_attempts: 4}\n",
 }
 CAMPAIGN_TRIALS = 6
+CLI = (sys.executable, "-m", "hand_drake.cli")
 
 
 def _grasp(case: str, scenario_yaml: str | None, out: Path) -> None:
-    command = ["hand-drake", "grasp", "--no-meshcat", "--report", str(out / f"{case}.raw.json")]
+    command = [*CLI, "grasp", "--no-meshcat", "--report", str(out / f"{case}.raw.json")]
     if scenario_yaml is not None:
         scenario = out / f"{case}.scenario.yaml"
         scenario.write_text(f"name: {case}\n{scenario_yaml}")
@@ -56,7 +57,7 @@ def record(out: Path) -> None:
         jobs = [pool.submit(_grasp, case, yaml, out) for case, yaml in GRASP_CASES.items()]
         for job in jobs:
             job.result()
-    subprocess.run(["hand-drake", "campaign", "--trials", str(CAMPAIGN_TRIALS), "--workers", "2", "--seed", "0",
+    subprocess.run([*CLI, "campaign", "--trials", str(CAMPAIGN_TRIALS), "--workers", "2", "--seed", "0",
                     "--no-progress", "--out", str(out / "campaign.csv")], check=True, stdout=subprocess.DEVNULL)
 
 
