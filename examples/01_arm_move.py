@@ -6,7 +6,7 @@ Runs headless and prints what the move did:
     python examples/01_arm_move.py
 """
 
-from hand_drake.puma.arm_demo import run_arm_move
+from hand_drake.station.arm_bench import run_arm_move
 from hand_drake.puma.named_poses import named_pose
 
 

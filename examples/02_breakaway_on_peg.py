@@ -12,7 +12,7 @@ onto the peg, and the motor stalls. Runs headless and prints what happened; pass
 import math
 import sys
 
-from hand_drake.hand.hand_demo import HandDemoConfig, run_hand_demo
+from hand_drake.station.hand_demo import HandDemoConfig, run_hand_demo
 
 
 def main() -> int:

@@ -9,8 +9,8 @@ prints what happened (``hand-drake grasp --mode cylindrical`` shows it in Meshca
     python examples/04_grasp_cylindrical.py
 """
 
-from hand_drake.cli.grasp import summary_text
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.summary import summary_text
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
 
 

@@ -9,8 +9,8 @@ headless and prints what happened (``hand-drake grasp --mode spherical`` shows i
     python examples/05_grasp_spherical.py
 """
 
-from hand_drake.cli.grasp import summary_text
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.summary import summary_text
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
 
 

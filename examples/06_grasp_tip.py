@@ -11,8 +11,8 @@ happened (``hand-drake grasp --mode tip`` shows it):
     python examples/06_grasp_tip.py
 """
 
-from hand_drake.cli.grasp import summary_text
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.summary import summary_text
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
 
 

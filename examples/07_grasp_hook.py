@@ -10,8 +10,8 @@ and prints what happened (``hand-drake grasp --mode hook`` shows it):
     python examples/07_grasp_hook.py
 """
 
-from hand_drake.cli.grasp import summary_text
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.summary import summary_text
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
 
 

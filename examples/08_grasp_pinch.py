@@ -10,8 +10,8 @@ short of meeting, so the cube is there. Runs headless and prints what happened
     python examples/08_grasp_pinch.py
 """
 
-from hand_drake.cli.grasp import summary_text
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.summary import summary_text
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
 
 

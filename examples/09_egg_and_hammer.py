@@ -9,8 +9,8 @@ the 0.42 kg hammer standing on its head. Runs headless and prints both outcomes:
     python examples/09_egg_and_hammer.py
 """
 
-from hand_drake.cli.grasp import summary_text
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.summary import summary_text
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
 
 

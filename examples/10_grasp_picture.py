@@ -12,7 +12,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario
 from hand_drake.visualization import start_meshcat
 

@@ -138,7 +138,7 @@ def test_a_trial_that_hangs_past_its_time_limit_is_a_timeout_row(tmp_path):
 def test_a_report_with_nan_is_a_failed_row(monkeypatch):
     # No real episode gives NaN on demand, so the episode is replaced by one whose report
     # holds a NaN in a nested field: the trial must not pass it on as numbers.
-    import hand_drake.grasp.episode as episode
+    import hand_drake.episode.runner as episode
 
     class Fake:
         report = {"success": True, "failure_reason": "", "lift_height_m": 0.12, "sim_time_s": 9.0,
@@ -154,7 +154,7 @@ def test_a_report_with_nan_is_a_failed_row(monkeypatch):
 
 
 def test_an_exception_inside_the_episode_is_a_failed_row(monkeypatch):
-    import hand_drake.grasp.episode as episode
+    import hand_drake.episode.runner as episode
 
     def explode(scenario):
         raise RuntimeError("MultibodyPlant: contact\nsolver failed")

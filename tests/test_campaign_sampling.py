@@ -2,7 +2,7 @@
 
 import pytest
 
-from hand_drake.campaign.ranges import CampaignConfig
+from hand_drake.station.campaign_ranges import CampaignConfig
 from hand_drake.campaign.sampling import sample_trial, sample_trials
 from hand_drake.campaign.trial import scenario_for_trial
 from hand_drake.errors import InputError

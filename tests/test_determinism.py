@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 WALL_CLOCK_FIELDS = ("wall_time_s", "realtime_factor", "build_time_s")
 EPISODE = """
 import json, sys
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import scenario_from_data
 report = run_episode(scenario_from_data(json.loads(sys.argv[1]))).report
 sys.stdout.write(json.dumps(report, allow_nan=False, default=lambda o: o.tolist()))

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from hand_drake.grasp.approach import (ObjectEstimate, X_EH, approach_kind, flange_target, grasp_centre_x_H,
-                                      plan_approach)
+from hand_drake.grasp.approach import X_EH, approach_kind, flange_target, grasp_centre_x_H, plan_approach
+from hand_drake.grasp.object_estimate import ObjectEstimate
 from hand_drake.puma.kinematics import flange_pose, solve_nearest
 from hand_drake.puma.named_poses import named_pose
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from hand_drake.grasp.approach import ObjectEstimate
+from hand_drake.grasp.object_estimate import ObjectEstimate
 from hand_drake.grasp.closure import sensed_closure
 from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.setup import GraspSetup

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from hand_drake.grasp.approach import ObjectEstimate
+from hand_drake.grasp.object_estimate import ObjectEstimate
 from hand_drake.grasp.setup import MODE_BEHAVIOUR, SPHERICAL_ENVELOP_MIN_RADIUS_M, GraspSetup
 from hand_drake.objects import get_object_spec
 from hand_drake.params.upenn_hand import GRASP_MODES, UPennHandParams

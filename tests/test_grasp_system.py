@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from hand_drake.grasp.episode import LIFT_REQUIRED_M, SLIP_LIMIT_M, run_episode
+from hand_drake.episode.runner import LIFT_REQUIRED_M, SLIP_LIMIT_M, run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
 
 pytestmark = pytest.mark.slow

@@ -18,7 +18,7 @@ import pytest
 from hand_drake.control.hand_servo import ServoMode
 from hand_drake.errors import InputError
 from hand_drake.hand.breakaway_clutch import ENGAGED, SLIPPING, BreakawayFingerDrive, max_break_torque_Nm
-from hand_drake.hand.hand_bench import HandBench, Peg
+from hand_drake.station.hand_bench import HandBench, Peg
 from hand_drake.params.upenn_hand import UPennHandParams
 from hand_drake.units import CM, DEG
 

@@ -10,7 +10,7 @@ from hand_drake.control.hand_commands import (
     open_for_reset, palm_to_mode, reset_torque_for, squeeze, unpowered)
 from hand_drake.control.hand_servo import MOTORS, ServoMode
 from hand_drake.errors import InputError
-from hand_drake.hand.hand_bench import HandBench, Peg
+from hand_drake.station.hand_bench import HandBench, Peg
 from hand_drake.units import CM, DEG
 
 PEG = Peg(radius_m=1.5 * CM, p_HoPo_H=(-0.47 * CM, 0.0, 3.97 * CM))

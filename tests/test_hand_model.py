@@ -231,7 +231,7 @@ def test_weld_to_a_parent_frame_at_a_pose():
 
 
 def test_model_steps_and_holds_still_with_the_drives_idle():
-    from hand_drake.hand.hand_bench import HandBench
+    from hand_drake.station.hand_bench import HandBench
 
     bench = HandBench(mode="spherical")
     start = bench.joint_angles()

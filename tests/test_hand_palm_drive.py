@@ -6,7 +6,7 @@ import pytest
 
 from hand_drake.control.hand_servo import ServoMode
 from hand_drake.errors import InputError
-from hand_drake.hand.hand_bench import HandBench
+from hand_drake.station.hand_bench import HandBench
 from hand_drake.hand.palm_drive import PalmDrive
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
 from hand_drake.units import DEG

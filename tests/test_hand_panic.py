@@ -11,7 +11,7 @@ from hand_drake.control.hand_panic import (
 from hand_drake.control.hand_servo import HandServo, ServoMode
 from hand_drake.control.panic import NOT_TRIPPED_TIME_S, PanicCause
 from hand_drake.errors import InputError
-from hand_drake.hand.hand_bench import HandBench, Peg
+from hand_drake.station.hand_bench import HandBench, Peg
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.upenn_hand import UPennHandParams
 from hand_drake.units import CM, DEG

@@ -51,7 +51,7 @@ def test_encoder_counts_must_be_a_positive_integer():
 
 
 def potentiometer_reading(angles, **kwargs):
-    from hand_drake.hand.hand_bench import HandBench
+    from hand_drake.station.hand_bench import HandBench
     from hand_drake.hand.primary_sensors import JointPotentiometers
 
     bench = HandBench()

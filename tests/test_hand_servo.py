@@ -8,7 +8,7 @@ import pytest
 
 from hand_drake.control.hand_servo import HandServo, ServoMode, check_mode
 from hand_drake.errors import InputError
-from hand_drake.hand.hand_bench import HandBench, Peg
+from hand_drake.station.hand_bench import HandBench, Peg
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.upenn_hand import UPennHandParams
 from hand_drake.units import CM, DEG

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hand_drake.errors import InputError
-from hand_drake.hand.hand_bench import HandBench
+from hand_drake.station.hand_bench import HandBench
 from hand_drake.hand.hand_model import finger_joint_names
 from hand_drake.units import DEG
 

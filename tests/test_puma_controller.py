@@ -10,7 +10,7 @@ from hand_drake.control.puma_controller import DEFAULT_MOTION_LIMITS, PumaContro
 from hand_drake.control.trajectories import MotionLimits
 from hand_drake.errors import InputError
 from hand_drake.params.rates import Rates
-from hand_drake.puma.arm_demo import build_arm_diagram
+from hand_drake.station.arm_bench import build_arm_diagram
 from hand_drake.puma.model import make_puma_controller_plant
 from hand_drake.puma.named_poses import named_pose
 

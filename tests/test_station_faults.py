@@ -11,7 +11,7 @@ import pytest
 from hand_drake.campaign.trial import non_finite_fields
 from hand_drake.control.panic import PanicCause, panic_side
 from hand_drake.errors import InputError
-from hand_drake.grasp.episode import run_episode
+from hand_drake.episode.runner import run_episode
 from hand_drake.station.faults import EncoderNoise, ObjectKnock
 from hand_drake.station.scenario import scenario_from_data
 

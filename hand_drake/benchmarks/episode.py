@@ -1,7 +1,7 @@
 """Real-time factor and peak memory of a whole grasp episode (issue 7 item 4):
 ``python -m hand_drake.benchmarks.episode [--runs 3] [--scenario defaults] [--json PATH]``.
 
-Each run is :func:`~hand_drake.grasp.episode.run_episode` on the scenario (by default the
+Each run is :func:`~hand_drake.episode.runner.run_episode` on the scenario (by default the
 Fig. 20 grasp of the can: reset → approach → reach → flex → closure → squeeze → lift →
 hold), headless (no Meshcat), in a fresh Python process of its own, one after the other,
 so that each has one core and starts cold, as ``hand-drake grasp`` does. Per run it
@@ -28,7 +28,7 @@ TARGET_PEAK_MEMORY_MB = 1024.0
 
 def one_episode(scenario) -> dict:
     """Runs one episode in this process; its timings, outcome and peak memory."""
-    from hand_drake.grasp.episode import run_episode
+    from hand_drake.episode.runner import run_episode
 
     cpu_start = time.process_time()
     report = run_episode(scenario).report

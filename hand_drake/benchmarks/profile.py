@@ -26,8 +26,8 @@ def leaf_system_classes() -> list:
     """The hand_drake LeafSystem classes a station holds."""
     from hand_drake.control.hand_servo import HandServo
     from hand_drake.control.puma_controller import PumaController
-    from hand_drake.control.supervisor import Supervisor
-    from hand_drake.hand import hand_systems
+    from hand_drake.grasp.supervisor import Supervisor
+    from hand_drake.station import hand_systems
     from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque
     from hand_drake.sensors.tactile_array import TactileArray
 

@@ -12,7 +12,7 @@ from typing import Optional
 
 import numpy as np
 
-from hand_drake.campaign.ranges import CampaignConfig
+from hand_drake.station.campaign_ranges import CampaignConfig
 
 
 @dataclass(frozen=True)

@@ -134,7 +134,7 @@ def _timing(params: TrialParams, report: dict | None = None, **extra) -> dict:
 
 def run_trial_in_process(scenario_data: dict, params: TrialParams) -> dict:
     """Runs the trial in this process and returns ``{"row": ..., "timing": ...}``."""
-    from hand_drake.grasp.episode import run_episode
+    from hand_drake.episode.runner import run_episode
 
     try:
         scenario = scenario_for_trial(scenario_data, params)

@@ -39,7 +39,7 @@ def add_arguments(parser):
 
 def parse_joints_deg(text: str):
     """``"d1,...,d6"`` → 6 angles in rad; InputError on anything else."""
-    from hand_drake.puma.arm_demo import validate_joint_target
+    from hand_drake.puma.joint_targets import validate_joint_target
 
     parts = [p.strip() for p in text.split(",")]
     if len(parts) != 6:
@@ -78,7 +78,7 @@ def run(args) -> int:
                              "is at rest on its target)")
 
     from hand_drake.io import write_json_report
-    from hand_drake.puma.arm_demo import run_arm_move
+    from hand_drake.station.arm_bench import run_arm_move
     from hand_drake.visualization import meshcat_for_cli, write_static_html
 
     live = not args.no_meshcat
@@ -88,7 +88,7 @@ def run(args) -> int:
                                    realtime_rate=1.0 if live else 0.0)
         visualizer, start_name, where = arm.visualizer, "qz", ""
     else:
-        from hand_drake.station.arm_move import run_arm_move_on_station
+        from hand_drake.episode.arm_move import run_arm_move_on_station
 
         result, episode = run_arm_move_on_station(scenario, q_target, meshcat=meshcat, record=meshcat is not None,
                                                   realtime_rate=1.0 if live else 0.0)

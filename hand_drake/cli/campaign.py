@@ -2,7 +2,7 @@
 
 Trial parameters are sampled from the ranges in the scenario's ``campaign`` section
 (objects, modes, pose offsets, yaw, mass, friction, τ_break; see
-:mod:`hand_drake.campaign.ranges`); trial ``i`` of seed ``S`` always gets the same values.
+:mod:`hand_drake.station.campaign_ranges`); trial ``i`` of seed ``S`` always gets the same values.
 Each trial is a whole grasp episode in its own process. Writes ``--out`` (CSV, one row per
 trial: parameters, seed, status, success, failure reason, report numbers), next to it
 ``<stem>.timing.csv`` (wall-clock times), ``<stem>.summary.json`` (success by mode and

@@ -6,6 +6,8 @@ reason is printed and reported); 2 on bad input (one line on stderr, nothing wri
 
 from __future__ import annotations
 
+from hand_drake.episode.summary import summary_text
+
 
 def add_arguments(parser):
     parser.add_argument("--scenario", default="defaults",
@@ -93,7 +95,7 @@ def run(args) -> int:
     plot_path = check_output_path("--plot", args.plot, (".png",)) if args.plot else None
     linger = None if args.linger is None else _number("--linger", args.linger, 0.0, 86400.0, "s")
 
-    from hand_drake.grasp.episode import run_episode
+    from hand_drake.episode.runner import run_episode
     from hand_drake.io import write_json_report
     from hand_drake.visualization import meshcat_for_cli, write_static_html
 
@@ -114,27 +116,13 @@ def run(args) -> int:
         write_json_report(report_path, report)
         print(f"  wrote {report_path}")
     if plot_path is not None:
-        from hand_drake.grasp.plotting import plot_episode
+        from hand_drake.episode.plotting import plot_episode
 
         plot_episode(result, plot_path)
         print(f"  wrote {plot_path}")
     if not args.no_meshcat:
         _linger(linger)
     return 0 if report["success"] else 1
-
-
-def summary_text(report) -> str:
-    verdict = "SUCCESS" if report["success"] else f"FAILED: {report['failure_reason']}"
-    lines = [f"hand-drake grasp: {report['object']} in {report['mode']} mode, τ_break {report['break_torque']:.2f} N·m: "
-             f"{verdict}",
-             f"  {report['attempts']} attempt(s), last approach angle {report['approach_angle_deg']:g}°; lifted "
-             f"{report['lift_height_m'] * 100:.1f} cm, slip {report['object_slip_m'] * 1e3:.1f} mm, largest contact "
-             f"force {report['max_contact_force_N']:.1f} N",
-             f"  simulated {report['sim_time_s']:.2f} s in {report['wall_time_s']:.2f} s "
-             f"({report['realtime_factor']:.2f}x real time)"]
-    for p in report["primitives"]:
-        lines.append(f"    {p['t_start']:6.2f}–{p['t_end']:6.2f} s  {p['name']:<13} {p['outcome']:<7} {p['detail']}")
-    return "\n".join(lines)
 
 
 def _linger(seconds):

@@ -1,13 +1,13 @@
 """``hand-drake hand``: close the UPenn Hand on a fixed peg (the breakaway demo).
 
-Runs :func:`hand_drake.hand.hand_demo.run_hand_demo`: Meshcat live by default (the URL is
+Runs :func:`hand_drake.station.hand_demo.run_hand_demo`: Meshcat live by default (the URL is
 printed), headless with ``--no-meshcat``; ``--record PATH.html`` writes the Meshcat
 recording, ``--report PATH.json`` the sampled report. Bad input is one line on stderr and
 exit status 2, and nothing is written.
 
 ``--scenario NAME|FILE`` runs it on the full station of that scenario instead of the hand
 welded to the world: the arm brings the hand to the scenario's object and the fingers wrap
-round it (reset → preshape → approach → reach → flex; :mod:`hand_drake.station.hand_close`).
+round it (reset → preshape → approach → reach → flex; :mod:`hand_drake.episode.hand_close`).
 ``--mode``, ``--break-torque`` and ``--object`` (a catalogue name) then override the
 scenario.
 """
@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser):
 
 
 def run(args) -> int:
-    from hand_drake.hand.hand_demo import HandDemoConfig, run_hand_demo
+    from hand_drake.station.hand_demo import HandDemoConfig, run_hand_demo
     from hand_drake.io import check_output_path, write_json_report
 
     if args.scenario is not None:
@@ -99,7 +99,7 @@ def _run_on_station(args) -> int:
     record = check_output_path("--record", args.record, (".html",)) if args.record else None
     report_path = check_output_path("--report", args.report, (".json",)) if args.report else None
 
-    from hand_drake.station.hand_close import run_hand_close_on_station
+    from hand_drake.episode.hand_close import run_hand_close_on_station
 
     from hand_drake.visualization import meshcat_for_cli
 

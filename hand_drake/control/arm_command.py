@@ -119,7 +119,7 @@ class ArmCommand:
                     and getattr(self, field.name) is not None):
                 raise InputError(f"ArmCommand.{field.name} does not apply to mode={self.mode!r}; leave it None")
         if self.mode == "joint":
-            from hand_drake.puma.arm_demo import validate_joint_target
+            from hand_drake.puma.joint_targets import validate_joint_target
 
             if self.q_target_rad is None:
                 raise InputError("ArmCommand.q_target_rad (6 joint angles, rad) is required for mode='joint'")

@@ -24,23 +24,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from hand_drake.errors import InputError
+from hand_drake.grasp.object_estimate import ObjectEstimate
 from hand_drake.params.upenn_hand import UPennHandParams
 from hand_drake.units import CM
 
 SIDE_APPROACH_MODES = ("cylindrical",)
 TOP_APPROACH_MODES = ("spherical", "tip", "hook", "pinch")
-
-
-@dataclass(frozen=True)
-class ObjectEstimate:
-    """What the supervisor is told about the object, in W (m): the centre of its footprint
-    on the table top at ``center_W`` (z = table top), its ``height_m``, a bounding radius
-    in the table plane, and the height above the table to grasp it at (side approach)."""
-
-    center_W: tuple
-    height_m: float
-    radius_m: float
-    grasp_height_m: float
 
 
 @dataclass(frozen=True)

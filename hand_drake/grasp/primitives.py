@@ -651,7 +651,7 @@ class MoveArm(Primitive):
 
     @classmethod
     def validate(cls, params, *, where):
-        from hand_drake.puma.arm_demo import validate_joint_target
+        from hand_drake.puma.joint_targets import validate_joint_target
         from hand_drake.puma.named_poses import NAMED_POSES
 
         if not isinstance(params, dict):

@@ -1,1 +1,1 @@
-"""The PUMA 560 arm: kinematics, named poses, the model generator and the arm demo."""
+"""The PUMA 560 arm: kinematics, joint targets, named poses and the model generator."""

@@ -6,7 +6,7 @@ One MultibodyPlant holds the PUMA 560 on the floor, the UPenn Hand welded to its
 Around it, at the rates of App. C (Fig. 27):
 
 * the hand's drives (worm gears + breakaway clutches, every plant step), its primary sensors
-  and the 1.75 ms hand servo (:func:`hand_drake.hand.hand_systems.add_hand_systems`);
+  and the 1.75 ms hand servo (:func:`hand_drake.station.hand_systems.add_hand_systems`);
 * the 7 ms PUMA controller (gravity compensation from a model of the arm carrying the
   hand), commanded by the supervisor's ``arm_command``;
 * the secondary sensors (tactile arrays, fingertip force/moment) at the supervisor rate;
@@ -163,12 +163,12 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     from pydrake.systems.primitives import ConstantVectorSource
 
     from hand_drake.control.puma_controller import PumaController
-    from hand_drake.control.supervisor import Supervisor
+    from hand_drake.grasp.supervisor import Supervisor
     from hand_drake.grasp.approach import X_EH
     from hand_drake.grasp.sequencer import Sequencer
     from hand_drake.grasp.setup import GraspSetup
     from hand_drake.hand.breakaway_clutch import check_break_torque
-    from hand_drake.hand.hand_systems import add_hand_systems
+    from hand_drake.station.hand_systems import add_hand_systems
     from hand_drake.objects import default_object_name, get_object_spec
     from hand_drake.params.hand_servo import HandServoParams
     from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
@@ -297,7 +297,7 @@ def _hand_payload(plant, hand):
 def _object_estimate(scenario, spec, support_z):
     """What the supervisor is told (the thesis' "approximate spatial location"): the true
     footprint centre plus the scenario's estimate error, the object's height and radius."""
-    from hand_drake.grasp.approach import ObjectEstimate
+    from hand_drake.grasp.object_estimate import ObjectEstimate
 
     o = scenario.object
     e = o.estimate_error_m

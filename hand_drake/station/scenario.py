@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal, Optional
 
-from hand_drake.campaign.ranges import CampaignConfig
+from hand_drake.station.campaign_ranges import CampaignConfig
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.params.rates import Rates
 from hand_drake.station.typed_yaml import from_data, load_yaml_file, to_data

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING, check_break_torque
-from hand_drake.hand.hand_bench import HandBench, Peg
+from hand_drake.station.hand_bench import HandBench, Peg
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
 from hand_drake.hand.upenn_hand_sdf import FINGERS
 from hand_drake.params.rates import Rates

@@ -13,8 +13,8 @@ import time
 
 import numpy as np
 
-from hand_drake.puma.arm_demo import (SETTLE_MARGIN_S, ArmMoveResult, planned_duration_s, tracking_and_settle,
-                                       validate_joint_target)
+from hand_drake.puma.joint_targets import validate_joint_target
+from hand_drake.station.arm_bench import SETTLE_MARGIN_S, ArmMoveResult, planned_duration_s, tracking_and_settle
 
 
 def arm_move_scenario(scenario, q_target_rad):
@@ -33,7 +33,7 @@ def run_arm_move_on_station(scenario, q_target_rad, *, meshcat=None, record: boo
     EpisodeResult)``. Tracking error is the largest |q − q_commanded| over the logged
     samples (logging on in the scenario); ``target_reached`` is the move's outcome;
     ``torque_saturated`` is the controller's clamp flag at the end."""
-    from hand_drake.grasp.episode import run_episode
+    from hand_drake.episode.runner import run_episode
     from hand_drake.puma.named_poses import named_pose
 
     move = arm_move_scenario(scenario, q_target_rad)

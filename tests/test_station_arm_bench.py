@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from hand_drake.errors import InputError
-from hand_drake.puma.arm_demo import SETTLE_TOLERANCE_RAD, run_arm_move, validate_joint_target
+from hand_drake.puma.joint_targets import validate_joint_target
+from hand_drake.station.arm_bench import SETTLE_TOLERANCE_RAD, run_arm_move
 from hand_drake.puma.named_poses import named_pose
 
 

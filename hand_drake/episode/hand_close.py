@@ -28,7 +28,7 @@ def run_hand_close_on_station(scenario, *, meshcat=None, record: bool = False, r
     """Runs the program; returns ``(report dict, EpisodeResult)``. Needs the scenario's
     logging on (the breakaway instants come from the clutch-state log)."""
     from hand_drake.errors import InputError
-    from hand_drake.grasp.episode import run_episode
+    from hand_drake.episode.runner import run_episode
     from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING
 
     if not scenario.logging.enabled:

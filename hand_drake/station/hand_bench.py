@@ -51,7 +51,7 @@ class HandBench:
         from pydrake.systems.framework import DiagramBuilder
 
         from hand_drake.hand.hand_model import add_upenn_hand, set_default_grasp_mode
-        from hand_drake.hand.hand_systems import add_hand_systems
+        from hand_drake.station.hand_systems import add_hand_systems
         from hand_drake.params.hand_servo import HandServoParams
         from hand_drake.params.rates import Rates
 
