@@ -24,15 +24,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hand_drake.control.puma_controller import PumaControllerParams
 from hand_drake.errors import InputError
-from hand_drake.puma.joint_targets import validate_joint_target
 from hand_drake.params.rates import Rates
+from hand_drake.puma.joint_targets import validate_joint_target
+from hand_drake.puma.model import add_puma560
+from hand_drake.station.parts import add_discrete_plant, add_floor, add_puma_controller
 
 # Settling: every joint within this of the target from then on (rad).
 SETTLE_TOLERANCE_RAD = 1e-3
 # Simulated time added after the planned trajectory ends, for settling (s).
 SETTLE_MARGIN_S = 0.75
-FLOOR_SIZE_M = (4.0, 4.0, 0.02)
 
 
 @dataclass
@@ -58,38 +60,20 @@ def build_arm_diagram(*, meshcat=None, controller_params=None, rates: Rates = Ra
     ``payload`` (SpatialInertia about the flange) is given to the controller's model only.
     With ``meshcat``, adds the illustration visualizer.
     """
-    from pydrake.geometry import Box
-    from pydrake.math import RigidTransform
-    from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
+    from pydrake.multibody.plant import CoulombFriction
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import LogVectorOutput
-
-    from hand_drake.control.puma_controller import PumaController, PumaControllerParams
-    from hand_drake.puma.model import add_puma560, make_puma_controller_plant
 
     params = PumaControllerParams() if controller_params is None else controller_params
     if abs(params.period_s / rates.plant_time_step_s - round(params.period_s / rates.plant_time_step_s)) > 1e-9:
         raise InputError(f"controller period {params.period_s} s must be a multiple of the plant step "
                          f"{rates.plant_time_step_s} s")
     builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=rates.plant_time_step_s, discrete_contact_approximation="similar"),
-        builder)
-    plant.set_name("plant")
-    # The floor's top face is z = 0 of the world (a box rather than a half space, which
-    # Drake 1.51 warns about for deformable contact).
-    X_WFloor = RigidTransform([0.0, 0.0, -FLOOR_SIZE_M[2] / 2.0])
-    plant.RegisterCollisionGeometry(plant.world_body(), X_WFloor, Box(*FLOOR_SIZE_M), "floor_collision",
-                                    CoulombFriction(0.8, 0.6))
-    plant.RegisterVisualGeometry(plant.world_body(), X_WFloor, Box(*FLOOR_SIZE_M), "floor_visual",
-                                 np.array([0.55, 0.55, 0.52, 1.0]))
+    plant, scene_graph = add_discrete_plant(builder, time_step_s=rates.plant_time_step_s)
+    add_floor(plant, CoulombFriction(0.8, 0.6))
     model = add_puma560(plant)
     plant.Finalize()
-
-    controller = builder.AddSystem(PumaController(make_puma_controller_plant(payload), params))
-    controller.set_name("puma_controller")
-    builder.Connect(plant.get_state_output_port(model), controller.GetInputPort("state_measured"))
-    builder.Connect(controller.GetOutputPort("torque_commanded"), plant.get_actuation_input_port(model))
+    controller = add_puma_controller(builder, plant, model, payload=payload, params=params)
     builder.ExportInput(controller.GetInputPort("position_target"), "puma.position_target")
     builder.ExportOutput(plant.get_state_output_port(model), "puma.state_measured")
     for name in ("position_commanded", "velocity_commanded", "torque_commanded", "torque_saturated",

@@ -17,6 +17,7 @@ import numpy as np
 
 from hand_drake.hand.hand_model import PALM_JOINTS, finger_joint_names
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
+from hand_drake.station.parts import add_discrete_plant
 from hand_drake.units import CM
 
 
@@ -46,7 +47,6 @@ class HandBench:
 
     def __init__(self, *, mode: str = "cylindrical", peg: Peg | None = None, break_torque_Nm=None,
                  worm_efficiency=None, meshcat=None, servo_params=None, extra_systems=None):
-        from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
         from pydrake.systems.analysis import Simulator
         from pydrake.systems.framework import DiagramBuilder
 
@@ -57,8 +57,7 @@ class HandBench:
 
         self.servo_params = servo_params or HandServoParams()
         builder = DiagramBuilder()
-        self.plant, self.scene_graph = AddMultibodyPlant(MultibodyPlantConfig(
-            time_step=Rates().plant_time_step_s, discrete_contact_approximation="similar"), builder)
+        self.plant, self.scene_graph = add_discrete_plant(builder, time_step_s=Rates().plant_time_step_s)
         self.model = add_upenn_hand(self.plant)
         self.peg = peg
         self._peg_joint = self._add_peg(peg) if peg is not None else None
