@@ -1,4 +1,4 @@
-"""Determinism (issue 7 item 5): the same scenario and seed give bit-identical episode
+"""Determinism: the same scenario and seed give bit-identical episode
 reports, in separate processes, except the wall-clock fields."""
 
 import json

@@ -1,4 +1,4 @@
-"""Whole coordinated grasps in simulation (issue 6): measured physical outcomes."""
+"""Whole coordinated grasps in simulation: measured physical outcomes."""
 
 import numpy as np
 import pytest

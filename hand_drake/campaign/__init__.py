@@ -1,1 +1,1 @@
-"""Grasp campaigns: many trials over sampled parameters, locally or on Dask (issue 7)."""
+"""Grasp campaigns: many trials over sampled parameters, locally or on Dask."""

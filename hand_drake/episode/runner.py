@@ -1,7 +1,7 @@
 """One grasp episode: build the station, run the program to its end, measure and report.
 
 The supervisor decides from its sensors alone; the report judges the outcome from the
-simulator's ground truth, by the criterion of issue 6: the object lifted at least 10 cm
+simulator's ground truth, by this criterion: the object lifted at least 10 cm
 and held for the hold time with less than 5 mm and 5° of motion relative to the palm. A
 program that ends "successfully" but drops or lets slip the object is a failure, with that
 reason.

@@ -1,1 +1,2 @@
-"""The station: one builder from a typed scenario to a Diagram (issue 5)."""
+"""The station: the typed scenario, the builder from it to a Diagram, the parts the arm and
+hand benches share with it, faults and rates."""

@@ -1,8 +1,8 @@
 """The PUMA 560 on the floor under its 7 ms joint controller: build, move, measure.
 
-:func:`build_arm_diagram` is the reusable builder (the station builder of issue 5 folds it
-in); :func:`run_arm_move` simulates one joint-space move with it and returns an
-:class:`ArmMoveResult`.
+:func:`build_arm_diagram` builds the arm bench from the station's parts
+(:mod:`hand_drake.station.parts`); :func:`run_arm_move` simulates one joint-space move
+with it and returns an :class:`ArmMoveResult`.
 
 Exported diagram ports (``puma.*``):
 

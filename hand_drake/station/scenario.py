@@ -29,9 +29,9 @@ _RATES = Rates()
 
 @dataclass(frozen=True)
 class PlantConfig:
-    # Choice (CONTEXT): 0.875 ms divides the 1.75, 7 and 28 ms controller periods.
+    # 0.875 ms divides the 1.75, 7 and 28 ms controller periods.
     time_step_s: float = _RATES.plant_time_step_s
-    # The maintainers' advice for grasping with SAP (CONTEXT).
+    # Drake's maintainers' advice for grasping with SAP.
     discrete_contact_approximation: Literal["similar", "sap", "lagged"] = "similar"
     # Choice: sampled output ports (Drake's default): contact results and poses describe
     # the step just taken, which the grasp programs were tuned with. Live ports (False)
@@ -147,7 +147,7 @@ class LoggingConfig:
 
 @dataclass(frozen=True)
 class FaultsConfig:
-    """Faults a trial can inject (issue 7; :mod:`hand_drake.station.faults`); all off by
+    """Faults a trial can inject (:mod:`hand_drake.station.faults`); all off by
     default.
 
     ``tactile_dead``: the palm's tactile array reads nothing. ``encoder_noise_counts``:
