@@ -1,5 +1,6 @@
 """The checked-in diagrams match the code (regenerate with `hand-drake diagrams`)."""
 
+import re
 from pathlib import Path
 
 import pytest
@@ -17,10 +18,31 @@ def test_checked_in_dot_files_match_the_code():
         assert path.with_suffix(".svg").is_file()
 
 
-def test_station_diagram_names_every_subsystem():
+def _systems(dot_text):
+    """The names of the systems drawn as blocks (not expanded) in a Drake Graphviz text."""
+    return re.findall(r"</B><BR/>\nname=([^\n]*)\n</TD></TR>\n<TR>", dot_text)
+
+
+def test_station_top_level_is_fig_27():
+    # App. C, Fig. 27: the PUMA controller, the VAXstation supervisor, the PC/AT hand
+    # servo (with the hand's drives and primary sensors) and the secondary sensors, each one
+    # block beside the plant, its SceneGraph and the loggers.
     text = expected_diagrams()["station_default.dot"]
-    for system in ("plant", "puma_controller", "hand_servo", "supervisor", "hand_drive_thumb", "hand_palm_tactile"):
-        assert system in text
+    systems = _systems(text)
+    assert len(systems) <= 10, systems
+    assert {"plant", "scene_graph", "loggers"} <= set(systems)
+    for block in ("PC/AT servo 1.75 ms", "PUMA controller 7 ms", "VAXstation supervisor", "secondary sensors"):
+        assert sum(block in name for name in systems) == 1, (block, systems)
+    assert "hand_servo" not in text and "hand_drive_thumb" not in text  # inside the hand's block
+
+
+def test_station_wiring_names_every_subsystem():
+    text = expected_diagrams()["station_default_wiring.dot"]
+    systems = set(_systems(text))
+    for system in ("plant", "puma_controller", "hand_servo", "supervisor", "hand_drive_thumb", "hand_drive_palm",
+                   "hand_encoders", "hand_tendon_tension", "hand_potentiometers", "hand_palm_tactile",
+                   "hand_thumb_tip_ft", "log hand.clutch_state"):
+        assert system in systems, system
 
 
 def test_program_diagram_has_the_fig20_branches():

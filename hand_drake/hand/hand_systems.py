@@ -1,7 +1,8 @@
 """Wires the hand's drives, primary sensors and servo around a plant that holds the hand.
 
 :func:`add_hand_systems` adds to a DiagramBuilder, for a plant and its
-:class:`~hand_drake.hand.hand_model.UPennHandModel`:
+:class:`~hand_drake.hand.hand_model.UPennHandModel`, one sub-diagram (``hand`` by default;
+the station names it after Fig. 27's PC/AT) holding:
 
 * three :class:`~hand_drake.hand.breakaway_clutch.BreakawayFingerDrive` and a
   :class:`~hand_drake.hand.palm_drive.PalmDrive`, updating every plant step (half a step
@@ -9,10 +10,14 @@
   (through a Multiplexer and a permutation MatrixGain, both Drake primitives: nothing in
   Python runs per plant step but the drives' own updates);
 * the primary sensors (:mod:`hand_drake.hand.primary_sensors`) and the
-  :class:`~hand_drake.control.hand_servo.HandServo`, at the servo period (1.75 ms).
+  :class:`~hand_drake.control.hand_servo.HandServo`, at the servo period (1.75 ms);
+* whatever ``splice`` inserts between them (the station's encoder and motor faults,
+  :func:`hand_drake.station.faults.apply_hand_faults`).
 
-The returned :class:`HandSystems` names every port the station exports; with
-``prefix="hand."`` (:meth:`HandSystems.export`) they are:
+The sub-diagram's input ``hand_state`` and its outputs ``desired_state`` (and, with
+``zero_feedforward``, ``actuation``: zeros) are wired to the plant. The returned
+:class:`HandSystems` holds the leaf systems inside it and names its other ports, every
+port the station exports; with ``prefix="hand."`` (:meth:`HandSystems.export`) they are:
 
 =================================  ====  ==============================================
 port                               size  meaning
@@ -54,7 +59,12 @@ from hand_drake.params.hand_servo import HandServoParams
 
 @dataclass
 class HandSystems:
-    """The systems :func:`add_hand_systems` added and their ports by (unprefixed) name."""
+    """The systems :func:`add_hand_systems` added and their ports by (unprefixed) name.
+
+    The systems are the leaves inside ``diagram`` (reach their contexts with
+    ``GetMyContextFromRoot``); ``inputs`` and ``outputs`` are ports of ``diagram`` itself,
+    to connect in the builder it was added to. (While ``splice`` runs, inside the
+    sub-diagram's own builder, they are the leaves' ports.)"""
 
     finger_drives: dict
     palm_drive: object
@@ -64,6 +74,8 @@ class HandSystems:
     servo: object
     inputs: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
+    diagram: object = None  # the hand sub-diagram
+    spliced: dict = field(default_factory=dict)  # the systems ``splice`` inserted into it, by name
 
     def export(self, builder, prefix: str = "hand.") -> dict:
         """Exports every input and output of the table above as ``prefix + name``; returns
@@ -103,31 +115,47 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
                      servo_params: HandServoParams | None = None, break_torque_Nm: float | None = None,
                      worm_efficiency: float | None = None, potentiometer_resolution_rad: float = 0.0,
                      potentiometer_noise_std_rad: float = 0.0, tendon_resolution_Nm: float = 0.0,
-                     tendon_noise_std_Nm: float = 0.0, noise_seed: int = 0) -> HandSystems:
-    """Adds drives, primary sensors and servo for the hand in ``plant`` (finalised, in
-    ``builder``) and connects them to the plant. Returns the :class:`HandSystems`.
+                     tendon_noise_std_Nm: float = 0.0, noise_seed: int = 0, name: str = "hand",
+                     zero_feedforward: bool = False, splice=None) -> HandSystems:
+    """Adds the sub-diagram ``name`` of drives, primary sensors and servo for the hand in
+    ``plant`` (finalised, in ``builder``) and connects it to the plant. Returns the
+    :class:`HandSystems`.
 
     ``drive_period_s`` defaults to the plant's time step; ``worm_efficiency`` (η, default
-    the params') applies to all four drives.
+    the params') applies to all four drives. ``zero_feedforward`` also feeds zeros to the
+    plant's actuation input for the hand, which is then driven through the in-plant PD
+    only. ``splice(inner_builder, hand_systems)``, if given, is called once everything in
+    the sub-diagram is connected and before its ports are exported, with the leaf-port
+    :class:`HandSystems`: it may insert systems between the leaves (and replace entries of
+    ``hand_systems.outputs`` by their outputs) and returns what it added by name
+    (:attr:`HandSystems.spliced`).
     """
-    from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
 
     from hand_drake.control.hand_servo import HandServo
 
     p = model.params
     period = plant.time_step() if drive_period_s is None else drive_period_s
     servo_params = servo_params or HandServoParams()
-    hand_state = plant.get_state_output_port(model.model_instance)
+    outer, builder = builder, DiagramBuilder()  # everything below goes into the sub-diagram
+
+    def hand_state(destination):
+        """Feeds the sub-diagram's ``hand_state`` input (the plant's hand state) to ``destination``."""
+        if builder.num_input_ports() == 0:
+            builder.ExportInput(destination, "hand_state")
+        else:
+            builder.ConnectInput("hand_state", destination)
 
     finger_drives = {}
     for finger in FINGERS:
         drive = builder.AddNamedSystem(f"hand_drive_{finger}", BreakawayFingerDrive(
             model, finger, period_s=period, break_torque_Nm=break_torque_Nm, worm_efficiency=worm_efficiency))
-        builder.Connect(hand_state, drive.GetInputPort("hand_state"))
+        hand_state(drive.GetInputPort("hand_state"))
         finger_drives[finger] = drive
     palm_drive = builder.AddNamedSystem("hand_drive_palm", PalmDrive(
         model, period_s=period, worm_efficiency=worm_efficiency))
-    builder.Connect(hand_state, palm_drive.GetInputPort("hand_state"))
+    hand_state(palm_drive.GetInputPort("hand_state"))
     drives = [finger_drives[f] for f in FINGERS] + [palm_drive]
 
     # Wheel angles and rates → the plant's desired state [qd (7); vd (7)] in actuator order.
@@ -145,7 +173,10 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     for i, drive in enumerate(drives):
         builder.Connect(drive.GetOutputPort("desired_state"), wheels.get_input_port(i))
     builder.Connect(wheels.get_output_port(), to_plant.get_input_port())
-    builder.Connect(to_plant.get_output_port(), plant.get_desired_state_input_port(model.model_instance))
+    builder.ExportOutput(to_plant.get_output_port(), "desired_state")
+    if zero_feedforward:
+        zero = builder.AddNamedSystem("hand_zero_feedforward", ConstantVectorSource(np.zeros(model.num_actuators)))
+        builder.ExportOutput(zero.get_output_port(), "actuation")
 
     encoders = builder.AddNamedSystem("hand_encoders", MotorEncoders(
         p.motor.encoder_counts_per_rev, period_s=servo_params.period_s))
@@ -155,7 +186,7 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     tendon = builder.AddNamedSystem("hand_tendon_tension", TendonTension(
         period_s=servo_params.period_s, resolution_Nm=tendon_resolution_Nm, noise_std_Nm=tendon_noise_std_Nm,
         seed=noise_seed + 1))
-    builder.Connect(hand_state, potentiometers.GetInputPort("hand_state"))
+    hand_state(potentiometers.GetInputPort("hand_state"))
     for motor, drive in zip(MOTORS, drives):
         builder.Connect(drive.GetOutputPort("motor_state"), encoders.GetInputPort(f"motor_state_{motor}"))
     for finger in FINGERS:
@@ -194,11 +225,30 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
         "break_torque": gather("break_torque", "break_torque", finger_list, [1] * len(FINGERS)),
         "slip_memory": gather("slip_memory", "slip_memory", finger_list, [1] * len(FINGERS)),
     }
-    for name in ("panic_out", "panic_cause", "panic_trip_time_s"):
-        outputs[name] = servo.GetOutputPort(name)
+    for port_name in ("panic_out", "panic_cause", "panic_trip_time_s"):
+        outputs[port_name] = servo.GetOutputPort(port_name)
     inputs = {"servo_mode": servo.GetInputPort("mode"), "servo_setpoint": servo.GetInputPort("setpoint")}
-    for name in ("panic_in", "fault", "panic_reset"):
-        inputs[name] = servo.GetInputPort(name)
-    return HandSystems(finger_drives=finger_drives, palm_drive=palm_drive, encoders=encoders,
-                       potentiometers=potentiometers, tendon_tension=tendon, servo=servo, inputs=inputs,
-                       outputs=outputs)
+    for port_name in ("panic_in", "fault", "panic_reset"):
+        inputs[port_name] = servo.GetInputPort(port_name)
+    systems = HandSystems(finger_drives=finger_drives, palm_drive=palm_drive, encoders=encoders,
+                          potentiometers=potentiometers, tendon_tension=tendon, servo=servo, inputs=inputs,
+                          outputs=outputs)
+    if splice is not None:
+        systems.spliced = dict(splice(builder, systems))
+
+    # Export, build, and wire the sub-diagram to the plant.
+    for port_name, port in systems.inputs.items():
+        builder.ExportInput(port, port_name)
+    for port_name, port in systems.outputs.items():
+        builder.ExportOutput(port, port_name)
+    diagram = builder.Build()
+    diagram.set_name(name)
+    outer.AddSystem(diagram)
+    outer.Connect(plant.get_state_output_port(model.model_instance), diagram.GetInputPort("hand_state"))
+    outer.Connect(diagram.GetOutputPort("desired_state"), plant.get_desired_state_input_port(model.model_instance))
+    if zero_feedforward:
+        outer.Connect(diagram.GetOutputPort("actuation"), plant.get_actuation_input_port(model.model_instance))
+    systems.diagram = diagram
+    systems.inputs = {port_name: diagram.GetInputPort(port_name) for port_name in systems.inputs}
+    systems.outputs = {port_name: diagram.GetOutputPort(port_name) for port_name in systems.outputs}
+    return systems

@@ -122,22 +122,44 @@ def force_torque_sensors(model_instance: str | None = None, fingers=FINGERS) -> 
 
 
 def add_upenn_hand_sensors(builder, plant, scene_graph, *, model_instance: str | None = None,
-                           fingers=FINGERS, period_s: float | None = None) -> dict:
+                           fingers=FINGERS, period_s: float | None = None, diagram_name: str | None = None) -> dict:
     """Adds every App. C tactile array and fingertip force/moment sensor to ``builder``,
     wired to the finalized ``plant``. Returns ``{system name: system}``.
 
-    ``period_s`` defaults to the supervisor's 28 ms (App. C).
+    ``period_s`` defaults to the supervisor's 28 ms (App. C). With ``diagram_name`` the
+    sensors go into one sub-diagram of that name (find it with
+    ``builder.GetSubsystemByName(diagram_name)``): its inputs ``contact_results`` and
+    ``body_poses`` come from the plant, and it exports every sensor output as
+    ``<system name>.<port>`` (``hand_palm_tactile.normal_force``, ``hand_thumb_tip_ft.force``).
     """
+    from pydrake.systems.framework import DiagramBuilder
+
     from hand_drake.params.rates import Rates
     from hand_drake.sensors.attachment import add_sensor
     from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque
     from hand_drake.sensors.tactile_array import TactileArray
 
     period = Rates().supervisor_period_s if period_s is None else period_s
-    systems = {}
-    for config in tactile_arrays(model_instance, fingers):
-        systems[config.name] = add_sensor(builder, plant, TactileArray(plant, scene_graph, config, period_s=period))
-    for config in force_torque_sensors(model_instance, fingers):
-        systems[config.name] = add_sensor(
-            builder, plant, FingertipForceTorque(plant, scene_graph, config, period_s=period))
-    return systems
+    sensors = [TactileArray(plant, scene_graph, config, period_s=period)
+               for config in tactile_arrays(model_instance, fingers)]
+    sensors += [FingertipForceTorque(plant, scene_graph, config, period_s=period)
+                for config in force_torque_sensors(model_instance, fingers)]
+    if diagram_name is None:
+        return {sensor.config.name: add_sensor(builder, plant, sensor) for sensor in sensors}
+    inner = DiagramBuilder()
+    for i, sensor in enumerate(sensors):
+        inner.AddSystem(sensor)
+        for port in ("contact_results", "body_poses"):
+            if i == 0:
+                inner.ExportInput(sensor.GetInputPort(port), port)
+            else:
+                inner.ConnectInput(port, sensor.GetInputPort(port))
+        for k in range(sensor.num_output_ports()):
+            port = sensor.get_output_port(k)
+            inner.ExportOutput(port, f"{sensor.config.name}.{port.get_name()}")
+    diagram = inner.Build()
+    diagram.set_name(diagram_name)
+    builder.AddSystem(diagram)
+    builder.Connect(plant.get_contact_results_output_port(), diagram.GetInputPort("contact_results"))
+    builder.Connect(plant.get_body_poses_output_port(), diagram.GetInputPort("body_poses"))
+    return {sensor.config.name: sensor for sensor in sensors}

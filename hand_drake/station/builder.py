@@ -3,20 +3,26 @@ Drake Diagram out (issue 5).
 
 One MultibodyPlant holds the PUMA 560 on the floor, the UPenn Hand welded to its flange
 (``hand_mount`` = ``puma_flange``), a table (and a stand for small objects) and the object.
-Around it, at the rates of App. C (Fig. 27):
+Around it, at the rates of App. C, sub-diagrams that mirror the blocks of Fig. 27 (their
+names, :func:`block_names`, carry the scenario's rates):
 
-* the hand's drives (worm gears + breakaway clutches, every plant step), its primary sensors
-  and the 1.75 ms hand servo (:func:`hand_drake.hand.hand_systems.add_hand_systems`);
-* the 7 ms PUMA controller (gravity compensation from a model of the arm carrying the
-  hand), commanded by the supervisor's ``arm_command``;
-* the secondary sensors (tactile arrays, fingertip force/moment) at the supervisor rate;
-* the 28 ms supervisor running the grasp program;
-* the panic line between the hand servo and the PUMA controller (App. C);
-* the scenario's faults, spliced in last (:mod:`hand_drake.station.faults`);
-* VectorLogSinks of every controller's commanded and measured signals;
-* Meshcat (optional) with contact forces.
+* ``hand`` (the UPenn Hand and its PC/AT): the hand's drives (worm gears + breakaway
+  clutches, every plant step), its primary sensors and the 1.75 ms hand servo
+  (:func:`hand_drake.hand.hand_systems.add_hand_systems`);
+* ``puma_controller``: the 7 ms PUMA controller (gravity compensation from a model of the
+  arm carrying the hand), commanded by the supervisor's ``arm_command``;
+* ``supervisor`` (the VAXstation, RCCL + HCCL): the 28 ms supervisor running the grasp
+  program;
+* ``secondary_sensors``: the tactile arrays and fingertip force/moment sensors, at the
+  supervisor rate;
+* ``loggers``: VectorLogSinks of every controller's commanded and measured signals.
 
-Exported ports are prefixed by subsystem: ``puma.*``, ``hand.*``, ``supervisor.*``.
+Between them, at the top level beside the plant and its SceneGraph: the panic line between
+the hand servo and the PUMA controller (App. C); the scenario's faults, spliced in last
+(:mod:`hand_drake.station.faults`; the encoder and motor faults inside the hand's
+sub-diagram); Meshcat (optional) with contact forces.
+
+Exported ports are prefixed by subsystem: ``puma.*``, ``hand.*``, ``supervisor.*``, ``plant.*``.
 """
 
 from __future__ import annotations
@@ -56,6 +62,7 @@ class Station:
     meshcat: object = None
     visualizer: object = None
     faults: dict = field(default_factory=dict)  # systems injecting scenario.faults, by fault
+    blocks: dict = field(default_factory=dict)  # the Fig. 27 sub-diagrams by role (block_names' keys)
 
     def create_simulator(self):
         """A Simulator with the initial conditions of the scenario applied."""
@@ -157,6 +164,37 @@ def add_station_plant(builder, scenario: Scenario, spec, mode: str) -> StationPl
                         X_WO_initial=X_WO, support_z=support_z)
 
 
+def block_names(rates) -> dict:
+    """The name of each Fig. 27 sub-diagram of the station, by role, at ``rates``
+    (a :class:`~hand_drake.station.scenario.Scenario`'s ``rates``)."""
+    def ms(period_s):
+        return f"{period_s * 1e3:g} ms"
+
+    return {
+        "hand": f"hand (drives, primary sensors, PC/AT servo {ms(rates.hand_servo_period_s)})",
+        "puma_controller": f"PUMA controller {ms(rates.puma_controller_period_s)}",
+        "supervisor": f"VAXstation supervisor (RCCL + HCCL) {ms(rates.supervisor_period_s)}",
+        "secondary_sensors": f"secondary sensors (tactile arrays, fingertip F/T {ms(rates.supervisor_period_s)})",
+        "loggers": "loggers",
+    }
+
+
+def _add_block(builder, name: str, system):
+    """Adds ``system`` to ``builder`` inside a sub-diagram ``name`` that exports each of its
+    ports under the port's own name; returns the sub-diagram."""
+    from pydrake.systems.framework import DiagramBuilder
+
+    inner = DiagramBuilder()
+    inner.AddSystem(system)
+    for i in range(system.num_input_ports()):
+        inner.ExportInput(system.get_input_port(i), system.get_input_port(i).get_name())
+    for i in range(system.num_output_ports()):
+        inner.ExportOutput(system.get_output_port(i), system.get_output_port(i).get_name())
+    block = inner.Build()
+    block.set_name(name)
+    return builder.AddSystem(block)
+
+
 def build_station(scenario: Scenario, meshcat=None) -> Station:
     """Builds the station for ``scenario``; ``meshcat`` (a pydrake Meshcat) adds the viewer."""
     from pydrake.systems.framework import DiagramBuilder
@@ -191,24 +229,31 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     plant, scene_graph, puma, hand = physics.plant, physics.scene_graph, physics.puma, physics.hand
     object_body, X_WO, support_z = physics.object_body, physics.X_WO_initial, physics.support_z
 
-    # Drives, primary sensors and the 1.75 ms servo.
+    from hand_drake.station.faults import apply_faults, apply_hand_faults
+
+    names = block_names(scenario.rates)
+    # Drives, primary sensors and the 1.75 ms servo, with the hand's faults spliced in
+    # between them; the hand instance is driven through the in-plant PD only.
     servo_params = HandServoParams(period_s=scenario.rates.hand_servo_period_s)
     hand_systems = add_hand_systems(builder, plant, hand, servo_params=servo_params, break_torque_Nm=break_torque,
-                                    potentiometer_noise_std_rad=0.0, noise_seed=scenario.seed)
+                                    potentiometer_noise_std_rad=0.0, noise_seed=scenario.seed, name=names["hand"],
+                                    zero_feedforward=True,
+                                    splice=lambda inner, leaves: apply_hand_faults(inner, scenario, leaves))
     # The 7 ms PUMA controller, whose model of the arm carries the hand.
     payload = _hand_payload(plant, hand)
     from hand_drake.control.puma_controller import PumaControllerParams
 
-    controller = builder.AddNamedSystem("puma_controller", PumaController(
+    arm_controller = PumaController(
         make_puma_controller_plant(payload), PumaControllerParams(period_s=scenario.rates.puma_controller_period_s),
-        X_ET=X_EH(hand_params)))
+        X_ET=X_EH(hand_params))
+    arm_controller.set_name("puma_controller")
+    controller = _add_block(builder, names["puma_controller"], arm_controller)
     builder.Connect(plant.get_state_output_port(puma), controller.GetInputPort("state_measured"))
     builder.Connect(controller.GetOutputPort("torque_commanded"), plant.get_actuation_input_port(puma))
-    # The hand instance is driven through the in-plant PD only.
-    zero_hand = builder.AddNamedSystem("hand_zero_feedforward", ConstantVectorSource(np.zeros(hand.num_actuators)))
-    builder.Connect(zero_hand.get_output_port(), plant.get_actuation_input_port(hand.model_instance))
 
-    sensors = add_upenn_hand_sensors(builder, plant, scene_graph, period_s=scenario.rates.supervisor_period_s)
+    sensors = add_upenn_hand_sensors(builder, plant, scene_graph, period_s=scenario.rates.supervisor_period_s,
+                                     diagram_name=names["secondary_sensors"])
+    sensor_block = builder.GetSubsystemByName(names["secondary_sensors"])
 
     # The supervisor and its program.
     program = scenario.program.grasp_program()
@@ -218,8 +263,9 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                        approach_angle_step_deg=program.approach_angle_step_deg,
                        max_attempts=program.max_attempts, q_arm_reference=q_arm_initial,
                        palm_motor_per_joint=hand_params.palm_drive.gear_ratio, hand=hand_params)
-    supervisor = builder.AddNamedSystem("supervisor", Supervisor(
-        Sequencer(program, setup), plant, hand, sensors, period_s=scenario.rates.supervisor_period_s))
+    vaxstation = Supervisor(Sequencer(program, setup), plant, hand, sensors, period_s=scenario.rates.supervisor_period_s)
+    vaxstation.set_name("supervisor")
+    supervisor = _add_block(builder, names["supervisor"], vaxstation)
     c = builder.Connect
     c(plant.get_state_output_port(puma), supervisor.GetInputPort("arm_state"))
     for src, dst in (("target_reached", "arm_target_reached"), ("line_progress_m", "arm_line_progress_m"),
@@ -239,23 +285,22 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
         no_panic = builder.AddNamedSystem("hand_panic_none", ConstantVectorSource(np.zeros(1)))
         c(no_panic.get_output_port(), supervisor.GetInputPort("hand_panic_cause"))
     for name, sensor in sensors.items():
-        if hasattr(sensor, "grid"):
-            for port in ("contact_detected", "normal_force", "center_of_pressure"):
-                c(sensor.GetOutputPort(port), supervisor.GetInputPort(f"{name}.{port}"))
-        else:
-            c(sensor.GetOutputPort("force"), supervisor.GetInputPort(f"{name}.force"))
+        for port in ("contact_detected", "normal_force", "center_of_pressure") if hasattr(sensor, "grid") else ("force",):
+            c(sensor_block.GetOutputPort(f"{name}.{port}"), supervisor.GetInputPort(f"{name}.{port}"))
     c(plant.get_body_poses_output_port(), supervisor.GetInputPort("body_poses"))
     c(supervisor.GetOutputPort("arm_command"), controller.GetInputPort("arm_command"))
     c(supervisor.GetOutputPort("servo_mode"), hand_systems.inputs["servo_mode"])
     c(supervisor.GetOutputPort("servo_setpoint"), hand_systems.inputs["servo_setpoint"])
 
-    from hand_drake.station.faults import apply_faults
-
-    faults = apply_faults(builder, scenario, plant=plant, hand_systems=hand_systems, sensors=sensors,
-                          object_body=object_body)
+    faults = apply_faults(builder, scenario, plant=plant, secondary_sensors=sensor_block, object_body=object_body,
+                          hand_faults=hand_systems.spliced)
     _export(builder, plant, puma, controller, hand_systems, supervisor)
-    loggers = _add_loggers(builder, scenario, plant, puma, controller, hand_systems, supervisor) \
-        if scenario.logging.enabled else {}
+    blocks = {"hand": hand_systems.diagram, "puma_controller": controller, "supervisor": supervisor,
+              "secondary_sensors": sensor_block}
+    loggers = {}
+    if scenario.logging.enabled:
+        loggers, blocks["loggers"] = _add_loggers(builder, scenario, plant, puma, controller, hand_systems,
+                                                  supervisor, name=names["loggers"])
 
     visualizer = None
     if meshcat is not None:
@@ -267,10 +312,10 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     diagram = builder.Build()
     diagram.set_name("hand_drake_station")
     return Station(scenario=scenario, diagram=diagram, plant=plant, scene_graph=scene_graph, puma=puma, hand=hand,
-                   hand_systems=hand_systems, puma_controller=controller, supervisor=supervisor, sensors=sensors,
-                   object_body=object_body, object_spec=spec, X_WO_initial=X_WO, mode=mode,
+                   hand_systems=hand_systems, puma_controller=arm_controller, supervisor=vaxstation,
+                   sensors=sensors, object_body=object_body, object_spec=spec, X_WO_initial=X_WO, mode=mode,
                    break_torque_Nm=break_torque, q_arm_initial=q_arm_initial, loggers=loggers, meshcat=meshcat,
-                   visualizer=visualizer, faults=faults)
+                   visualizer=visualizer, faults=faults, blocks=blocks)
 
 
 def _default_break_torque(spec) -> float:
@@ -319,9 +364,12 @@ def _export(builder, plant, puma, controller, hand_systems, supervisor):
     builder.ExportOutput(plant.get_body_poses_output_port(), "plant.body_poses")
 
 
-def _add_loggers(builder, scenario, plant, puma, controller, hand_systems, supervisor) -> dict:
-    """VectorLogSinks of every controller's commanded and measured signals."""
-    from pydrake.systems.primitives import LogVectorOutput
+def _add_loggers(builder, scenario, plant, puma, controller, hand_systems, supervisor, *, name="loggers"):
+    """VectorLogSinks of every controller's commanded and measured signals, in one
+    sub-diagram ``name`` whose inputs are named by the logged signal (``puma.state_measured``,
+    ...). Returns ({signal: VectorLogSink}, the sub-diagram)."""
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import VectorLogSink
 
     period = scenario.logging.period_s
     ports = {
@@ -334,13 +382,19 @@ def _add_loggers(builder, scenario, plant, puma, controller, hand_systems, super
         "supervisor.servo_mode": supervisor.GetOutputPort("servo_mode"),
         "supervisor.servo_setpoint": supervisor.GetOutputPort("servo_setpoint"),
     }
-    for name in ("motor_position_measured", "motor_torque_commanded", "joint_position_measured", "joint_torque",
+    for signal in ("motor_position_measured", "motor_torque_commanded", "joint_position_measured", "joint_torque",
                  "tendon_torque_measured", "clutch_state", "break_torque"):
-        ports[f"hand.{name}"] = hand_systems.outputs[name]
+        ports[f"hand.{signal}"] = hand_systems.outputs[signal]
+    inner = DiagramBuilder()
     loggers = {}
-    for name, port in ports.items():
-        sink = LogVectorOutput(port, builder, period)
-        sink.set_name(f"log {name}")
-        loggers[name] = sink
-    return loggers
+    for signal, port in ports.items():
+        sink = inner.AddNamedSystem(f"log {signal}", VectorLogSink(port.size(), period))  # as LogVectorOutput
+        inner.ExportInput(sink.get_input_port(), signal)
+        loggers[signal] = sink
+    block = inner.Build()
+    block.set_name(name)
+    builder.AddSystem(block)
+    for signal, port in ports.items():
+        builder.Connect(port, block.GetInputPort(signal))
+    return loggers, block
 

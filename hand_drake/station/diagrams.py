@@ -1,8 +1,12 @@
 """Rendered diagrams of the station and of the grasp program (``diagrams/``).
 
 ``station_default.dot`` is the default station's Drake diagram at depth 1
-(``Diagram.GetGraphvizString``) with Drake's process-dependent system ids renumbered in
-order of appearance, so that the file depends only on the code; ``program_fig20.dot``
+(``Diagram.GetGraphvizString(max_depth=1)``): the plant and SceneGraph and the station's
+Fig. 27 sub-diagrams (the hand with its PC/AT servo, the PUMA controller, the VAXstation
+supervisor, the secondary sensors, the loggers) as single blocks, to compare with Fig. 27;
+``station_default_wiring.dot`` is the same diagram at full depth, every leaf system and
+wire inside the blocks. In both, Drake's process-dependent system ids are renumbered in
+order of appearance, so that the files depend only on the code; ``program_fig20.dot``
 draws the default grasp program (Fig. 20) as a flow graph. Each ``.dot`` is rendered to
 ``.svg`` with Graphviz's ``dot``. ``hand-drake diagrams`` regenerates them; a test checks
 that the checked-in ``.dot`` files match the code.
@@ -46,12 +50,20 @@ def normalize_graphviz(text: str) -> str:
     return "\n".join(out + sorted(edges))
 
 
-def station_graphviz(scenario=None) -> str:
+def station_graphviz(scenario=None, max_depth: int | None = 1) -> str:
+    """The station's diagram (default scenario) to ``max_depth`` levels of sub-diagrams
+    (None: all of them), normalized."""
+    return station_graphvizes(scenario, (max_depth,))[0]
+
+
+def station_graphvizes(scenario=None, depths=(1, None)) -> list:
+    """:func:`station_graphviz` at each of ``depths``, from one build of the station."""
     from hand_drake.station.builder import build_station
     from hand_drake.station.scenario import Scenario
 
-    station = build_station(scenario or Scenario())
-    return normalize_graphviz(station.diagram.GetGraphvizString(max_depth=1))
+    diagram = build_station(scenario or Scenario()).diagram
+    return [normalize_graphviz(diagram.GetGraphvizString() if depth is None else
+                               diagram.GetGraphvizString(max_depth=depth)) for depth in depths]
 
 
 def program_graphviz(program=None) -> str:
@@ -95,7 +107,8 @@ def render_svg(dot_text: str, svg_path: Path) -> Path:
 
 def expected_diagrams() -> dict:
     """{file name: dot text} of every diagram the code defines."""
-    return {"station_default.dot": station_graphviz(), "program_fig20.dot": program_graphviz()}
+    top, wiring = station_graphvizes()
+    return {"station_default.dot": top, "station_default_wiring.dot": wiring, "program_fig20.dot": program_graphviz()}
 
 
 def write_diagrams(out_dir=DIAGRAMS_DIR) -> list:

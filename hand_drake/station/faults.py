@@ -1,7 +1,13 @@
 """Faults a scenario can inject into the station (issue 7), wired in by the builder.
 
 Each fault is spliced into the built station's connections, so no controller or sensor
-knows about it (the supervisor and the servo meet it as the real system would):
+knows about it (the supervisor and the servo meet it as the real system would). The
+encoder and motor faults sit inside the hand's sub-diagram, between its leaves
+(:func:`apply_hand_faults`, which the builder hands to
+:func:`~hand_drake.hand.hand_systems.add_hand_systems` as its ``splice``), so that the
+servo inside and the supervisor outside both meet them; the dead tactile array sits at the
+top level, between the secondary-sensor sub-diagram and the supervisor's, and the knock
+on the plant's input (:func:`apply_faults`):
 
 * ``tactile_dead``: the palm's tactile array (the one *reach* stops on, ch. 5) reads
   nothing: its ``contact_detected``, ``normal_force`` and ``center_of_pressure`` reach the
@@ -117,24 +123,19 @@ def _on_plant_step(time_s: float, step_s: float) -> float:
     return math.ceil(time_s / step_s - 1e-9) * step_s
 
 
-def apply_faults(builder, scenario, *, plant, hand_systems, sensors, object_body) -> dict:
-    """Splices ``scenario.faults`` into the station being built (call after every
-    connection, before exporting). Returns the inserted systems by fault name; updates
-    ``hand_systems.outputs["motor_position_measured"]`` to the noisy reading."""
-    from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
+def apply_hand_faults(builder, scenario, hand_systems) -> dict:
+    """Splices the hand's faults of ``scenario.faults`` (encoder noise, weak motors) into the
+    hand's sub-diagram: ``builder`` is its own builder and ``hand_systems`` the
+    :class:`~hand_drake.hand.hand_systems.HandSystems` of its leaf ports, everything inside
+    connected and nothing exported yet (``add_hand_systems(..., splice=...)``). Returns the
+    inserted systems by fault name; updates ``hand_systems.outputs["motor_position_measured"]``
+    to the noisy reading, so that the sub-diagram exports that."""
+    from pydrake.systems.primitives import MatrixGain
 
     from hand_drake.hand.hand_model import MOTORS
 
     faults = scenario.faults
     added = {}
-    if faults.tactile_dead:
-        sensor = sensors[PALM_ARRAY]
-        for port_name in ("contact_detected", "normal_force", "center_of_pressure"):
-            port = sensor.GetOutputPort(port_name)
-            zero = builder.AddNamedSystem(f"fault_dead_{PALM_ARRAY}_{port_name}",
-                                          ConstantVectorSource(np.zeros(port.size())))
-            _reroute(builder, port, zero.get_output_port())
-            added[f"tactile_dead.{port_name}"] = zero
     if faults.encoder_noise_counts > 0.0:
         encoders = hand_systems.encoders
         true_reading = encoders.GetOutputPort("motor_position_measured")
@@ -154,6 +155,28 @@ def apply_faults(builder, scenario, *, plant, hand_systems, sensors, object_body
         builder.Connect(commanded, weak.get_input_port())
         _reroute(builder, commanded, weak.get_output_port(), except_system=weak)
         added["weak_motors"] = weak
+    return added
+
+
+def apply_faults(builder, scenario, *, plant, secondary_sensors, object_body, hand_faults=None) -> dict:
+    """Splices the station-level faults of ``scenario.faults`` into the station being built
+    (call after every connection, before exporting): the dead palm array between the
+    ``secondary_sensors`` sub-diagram (its ``hand_palm_tactile.*`` outputs) and whatever
+    reads them, and the knock on ``plant``. Returns every inserted system by fault name,
+    those of the hand's sub-diagram (``hand_faults``, from :func:`apply_hand_faults`)
+    included."""
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    faults = scenario.faults
+    added = {}
+    if faults.tactile_dead:
+        for port_name in ("contact_detected", "normal_force", "center_of_pressure"):
+            port = secondary_sensors.GetOutputPort(f"{PALM_ARRAY}.{port_name}")
+            zero = builder.AddNamedSystem(f"fault_dead_{PALM_ARRAY}_{port_name}",
+                                          ConstantVectorSource(np.zeros(port.size())))
+            _reroute(builder, port, zero.get_output_port())
+            added[f"tactile_dead.{port_name}"] = zero
+    added.update(hand_faults or {})
     if faults.knock_object_at_s is not None and object_body is not None:
         step = plant.time_step()
         duration = max(1, round(faults.knock_duration_s / step)) * step
