@@ -247,7 +247,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
         make_puma_controller_plant(payload), PumaControllerParams(period_s=scenario.rates.puma_controller_period_s),
         X_ET=X_EH(hand_params))
     arm_controller.set_name("puma_controller")
-    controller = _add_block(builder, names["puma_controller"], arm_controller)
+    controller = _add_block(builder, names["puma_controller"], arm_controller)  # its ports are the leaf's
     builder.Connect(plant.get_state_output_port(puma), controller.GetInputPort("state_measured"))
     builder.Connect(controller.GetOutputPort("torque_commanded"), plant.get_actuation_input_port(puma))
 
@@ -263,9 +263,10 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                        approach_angle_step_deg=program.approach_angle_step_deg,
                        max_attempts=program.max_attempts, q_arm_reference=q_arm_initial,
                        palm_motor_per_joint=hand_params.palm_drive.gear_ratio, hand=hand_params)
-    vaxstation = Supervisor(Sequencer(program, setup), plant, hand, sensors, period_s=scenario.rates.supervisor_period_s)
-    vaxstation.set_name("supervisor")
-    supervisor = _add_block(builder, names["supervisor"], vaxstation)
+    supervisor_system = Supervisor(Sequencer(program, setup), plant, hand, sensors,
+                                   period_s=scenario.rates.supervisor_period_s)
+    supervisor_system.set_name("supervisor")
+    supervisor = _add_block(builder, names["supervisor"], supervisor_system)  # its ports are the leaf's
     c = builder.Connect
     c(plant.get_state_output_port(puma), supervisor.GetInputPort("arm_state"))
     for src, dst in (("target_reached", "arm_target_reached"), ("line_progress_m", "arm_line_progress_m"),
@@ -312,7 +313,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     diagram = builder.Build()
     diagram.set_name("hand_drake_station")
     return Station(scenario=scenario, diagram=diagram, plant=plant, scene_graph=scene_graph, puma=puma, hand=hand,
-                   hand_systems=hand_systems, puma_controller=arm_controller, supervisor=vaxstation,
+                   hand_systems=hand_systems, puma_controller=arm_controller, supervisor=supervisor_system,
                    sensors=sensors, object_body=object_body, object_spec=spec, X_WO_initial=X_WO, mode=mode,
                    break_torque_Nm=break_torque, q_arm_initial=q_arm_initial, loggers=loggers, meshcat=meshcat,
                    visualizer=visualizer, faults=faults, blocks=blocks)
