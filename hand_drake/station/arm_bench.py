@@ -73,7 +73,7 @@ def build_arm_diagram(*, meshcat=None, controller_params=None, rates: Rates = Ra
     add_floor(plant, CoulombFriction(0.8, 0.6))
     model = add_puma560(plant)
     plant.Finalize()
-    controller = add_puma_controller(builder, plant, model, payload=payload, params=params)
+    controller, _ = add_puma_controller(builder, plant, model, payload=payload, params=params)
     builder.ExportInput(controller.GetInputPort("position_target"), "puma.position_target")
     builder.ExportOutput(plant.get_state_output_port(model), "puma.state_measured")
     for name in ("position_commanded", "velocity_commanded", "torque_commanded", "torque_saturated",

@@ -8,6 +8,7 @@ import numpy as np
 from pydrake.geometry import Box
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.systems.framework import DiagramBuilder
 
 from hand_drake.control.puma_controller import PumaController, PumaControllerParams
 from hand_drake.puma.model import make_puma_controller_plant
@@ -39,13 +40,32 @@ def add_floor(plant, friction) -> None:
     plant.RegisterVisualGeometry(plant.world_body(), X_WF, Box(*FLOOR_SIZE_M), "floor_visual", np.array(FLOOR_RGBA))
 
 
+def add_block(builder, name: str, system):
+    """Adds ``system`` to ``builder`` inside a sub-diagram ``name`` that exports each of its
+    ports under the port's own name; returns the sub-diagram."""
+    inner = DiagramBuilder()
+    inner.AddSystem(system)
+    for i in range(system.num_input_ports()):
+        inner.ExportInput(system.get_input_port(i), system.get_input_port(i).get_name())
+    for i in range(system.num_output_ports()):
+        inner.ExportOutput(system.get_output_port(i), system.get_output_port(i).get_name())
+    block = inner.Build()
+    block.set_name(name)
+    return builder.AddSystem(block)
+
+
 def add_puma_controller(builder, plant, puma, *, payload=None, params: PumaControllerParams | None = None,
-                        X_ET=None) -> PumaController:
+                        X_ET=None, block_name: str | None = None):
     """The 7 ms PUMA controller (named ``puma_controller``) closing the loop on the arm
     instance ``puma`` of ``plant``: its model of the arm carries ``payload`` (SpatialInertia
-    about the flange, or None); ``X_ET`` is the tool frame in the flange frame."""
-    controller = builder.AddNamedSystem("puma_controller", PumaController(
-        make_puma_controller_plant(payload), PumaControllerParams() if params is None else params, X_ET=X_ET))
-    builder.Connect(plant.get_state_output_port(puma), controller.GetInputPort("state_measured"))
-    builder.Connect(controller.GetOutputPort("torque_commanded"), plant.get_actuation_input_port(puma))
-    return controller
+    about the flange, or None); ``X_ET`` is the tool frame in the flange frame. With
+    ``block_name`` the controller sits in a sub-diagram of that name exporting its ports.
+    Returns ``(controller, wired)``: the LeafSystem, and the system whose ports are wired
+    (the controller itself, or its sub-diagram)."""
+    controller = PumaController(make_puma_controller_plant(payload),
+                                PumaControllerParams() if params is None else params, X_ET=X_ET)
+    controller.set_name("puma_controller")
+    wired = builder.AddSystem(controller) if block_name is None else add_block(builder, block_name, controller)
+    builder.Connect(plant.get_state_output_port(puma), wired.GetInputPort("state_measured"))
+    builder.Connect(wired.GetOutputPort("torque_commanded"), plant.get_actuation_input_port(puma))
+    return controller, wired
