@@ -178,7 +178,7 @@ def test_a_scenario_file_that_is_not_utf8_is_refused(tmp_path):
 def _api_cases():
     from hand_drake.campaign.ranges import CampaignConfig
     from hand_drake.campaign.runner import run_campaign
-    from hand_drake.objects import get_object_spec
+    from hand_drake.objects.catalogue import get_object_spec
     from hand_drake.params.upenn_hand import grasp_mode_palm_angle
     from hand_drake.puma.named_poses import named_pose
     from hand_drake.station.rates import validate_periods

@@ -20,7 +20,7 @@ from hand_drake.campaign.runner import meta_path, read_rows, run_campaign, scena
 from hand_drake.campaign.sampling import TrialParams, sample_trials
 from hand_drake.campaign.trial import ROW_FIELDS, TIMING_FIELDS, run_trial_in_process
 from hand_drake.errors import InputError
-from hand_drake.objects import PAYLOAD_LIMIT_KG
+from hand_drake.objects.payload import PAYLOAD_LIMIT_KG
 from hand_drake.station.scenario import load_scenario
 from hand_drake.station.typed_yaml import to_data
 

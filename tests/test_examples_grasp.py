@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from hand_drake.objects import MODE_DEFAULT_OBJECT, default_object_name
+from hand_drake.objects.catalogue import MODE_DEFAULT_OBJECT, default_object_name
 from hand_drake.station.scenario import Scenario, with_overrides
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from hand_drake.grasp.episode import LIFT_REQUIRED_M, SLIP_LIMIT_M, run_episode
-from hand_drake.objects import MODE_DEFAULT_OBJECT, get_object_spec
+from hand_drake.objects.catalogue import MODE_DEFAULT_OBJECT, get_object_spec
 from hand_drake.params.upenn_hand import grasp_mode_palm_angle
 from hand_drake.station.scenario import Scenario, with_overrides
 

@@ -6,7 +6,7 @@ import pytest
 
 from hand_drake.grasp.approach import ObjectEstimate
 from hand_drake.grasp.setup import MODE_BEHAVIOUR, SPHERICAL_ENVELOP_MIN_RADIUS_M, GraspSetup
-from hand_drake.objects import get_object_spec
+from hand_drake.objects.catalogue import get_object_spec
 from hand_drake.params.upenn_hand import GRASP_MODES, UPennHandParams
 
 P = UPennHandParams()

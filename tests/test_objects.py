@@ -4,7 +4,11 @@ import numpy as np
 import pytest
 
 from hand_drake.errors import InputError
-from hand_drake.objects import CATALOGUE, OBJECT_NAMES, PAYLOAD_LIMIT_KG, add_object, get_object_spec
+from hand_drake.objects.catalogue import CATALOGUE, OBJECT_NAMES, get_object_spec
+from hand_drake.objects.drake_adapter import add_object, prism_unit_inertia
+from hand_drake.objects.geometry import convex_pieces, polygon_area
+from hand_drake.objects.payload import PAYLOAD_LIMIT_KG
+from hand_drake.objects.spec import Part
 
 
 def test_every_object_is_within_payload_and_has_a_mode():
@@ -64,13 +68,20 @@ def test_prism_inertia_matches_a_box_and_triangulation_keeps_the_area():
     """A square prism has a box's inertia; the irregular prism's convex pieces tile it."""
     from pydrake.multibody.tree import UnitInertia
 
-    from hand_drake.objects import Part, _polygon_area, _prism_unit_inertia, convex_pieces
-
     a, h = 0.04, 0.10
     square = Part("prism", (h,), 1000.0, vertices_m=((-a / 2, -a / 2), (a / 2, -a / 2), (a / 2, a / 2), (-a / 2, a / 2)))
-    np.testing.assert_allclose(_prism_unit_inertia(square).CopyToFullMatrix3(),
+    np.testing.assert_allclose(prism_unit_inertia(square).CopyToFullMatrix3(),
                                UnitInertia.SolidBox(a, a, h).CopyToFullMatrix3(), rtol=1e-12, atol=1e-15)
     irregular = CATALOGUE["irregular_prism"].parts[0]
     pieces = convex_pieces(irregular)
     assert len(pieces) > 1
-    assert sum(_polygon_area(p) for p in pieces) == pytest.approx(_polygon_area(np.array(irregular.vertices_m)))
+    assert sum(polygon_area(p) for p in pieces) == pytest.approx(polygon_area(np.array(irregular.vertices_m)))
+
+
+def test_only_the_drake_adapter_imports_pydrake():
+    import subprocess
+    import sys
+
+    code = ("import sys; import hand_drake.objects.catalogue, hand_drake.objects.payload; "
+            "assert not any(m == 'pydrake' or m.startswith('pydrake.') for m in sys.modules), 'pydrake imported'")
+    subprocess.run([sys.executable, "-c", code], check=True)

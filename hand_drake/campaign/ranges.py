@@ -35,7 +35,7 @@ class CampaignConfig:
     trial_timeout_s: float = 600.0
 
     def __post_init__(self):
-        from hand_drake.objects import OBJECT_NAMES
+        from hand_drake.objects.catalogue import OBJECT_NAMES
         from hand_drake.params.upenn_hand import GRASP_MODES
 
         if not self.objects:

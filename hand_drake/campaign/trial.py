@@ -79,7 +79,7 @@ def scenario_for_trial(scenario_data: dict, params: TrialParams):
 
 def _expected_mode(scenario_data: dict, params: TrialParams) -> str:
     """The grasp mode a trial uses (sampled, the scenario's, or the object's default)."""
-    from hand_drake.objects import CATALOGUE
+    from hand_drake.objects.catalogue import CATALOGUE
 
     if params.mode is not None:
         return params.mode

@@ -10,7 +10,7 @@ from __future__ import annotations
 def add_arguments(parser):
     parser.add_argument("--scenario", default="defaults",
                         help="shipped scenario name (defaults, everything) or a YAML file")
-    parser.add_argument("--object", help="object to grasp (see hand_drake.objects; default: the mode's own object)")
+    parser.add_argument("--object", help="object to grasp (see hand_drake.objects.catalogue; default: the mode's own object)")
     parser.add_argument("--mode", help="grasp mode: pinch, cylindrical, spherical, tip, hook")
     parser.add_argument("--break-torque", type=str, metavar="N·m", help="breakaway torque τ_break")
     parser.add_argument("--approach-angle", type=str, metavar="DEG", help="first approach angle")
@@ -69,7 +69,7 @@ def scenario_from_args(args):
 
 def _check_object(scenario):
     """Validates the object and mode choices before any simulation starts."""
-    from hand_drake.objects import default_object_name, get_object_spec
+    from hand_drake.objects.catalogue import default_object_name, get_object_spec
     from hand_drake.params.upenn_hand import grasp_mode_palm_angle
 
     o = scenario.object

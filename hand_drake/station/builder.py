@@ -120,7 +120,7 @@ def add_station_plant(builder, scenario: Scenario, spec, mode: str) -> StationPl
     from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
 
     from hand_drake.hand.hand_model import add_upenn_hand, set_default_grasp_mode
-    from hand_drake.objects import add_object
+    from hand_drake.objects.drake_adapter import add_object
     from hand_drake.params.puma560 import FLANGE_FRAME_NAME
     from hand_drake.puma.model import add_puma560
 
@@ -169,7 +169,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     from hand_drake.grasp.setup import GraspSetup
     from hand_drake.hand.breakaway_clutch import check_break_torque
     from hand_drake.hand.hand_systems import add_hand_systems
-    from hand_drake.objects import default_object_name, get_object_spec
+    from hand_drake.objects.catalogue import default_object_name, get_object_spec
     from hand_drake.params.hand_servo import HandServoParams
     from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
     from hand_drake.puma.model import make_puma_controller_plant

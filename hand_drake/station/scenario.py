@@ -72,10 +72,10 @@ class TableConfig:
 
 @dataclass(frozen=True)
 class ObjectConfig:
-    """The object to grasp (catalogue in :mod:`hand_drake.objects`), resting on the table.
+    """The object to grasp (catalogue in :mod:`hand_drake.objects.catalogue`), resting on the table.
 
     ``name`` ``None`` takes the grasp mode's default object (``hand.mode``; the cylinder
-    when no mode is named either, :func:`hand_drake.objects.default_object_name`).
+    when no mode is named either, :func:`hand_drake.objects.catalogue.default_object_name`).
     ``xy_m`` is the object's centre in W; ``yaw_deg`` its rotation about W's z.
     ``mass_kg`` / ``friction`` override the catalogue values. ``present: false`` leaves the
     table empty (reach then finds nothing). ``estimate_error_m`` offsets the position the
