@@ -10,8 +10,8 @@ import pytest
 from hand_drake.errors import InputError
 from hand_drake.hand.hand_model import (
     ACTUATED_JOINTS, FINGER_GEOMETRIES, PALM_JOINTS, SENSOR_FRAMES, add_upenn_hand, set_grasp_mode)
-from hand_drake.hand.upenn_hand_sdf import FINGERS, generate_model, generate_sdf, mesh_path, model_path
-from hand_drake.params.upenn_hand import GRASP_MODES, UPennHandParams
+from hand_drake.hand.upenn_hand_sdf import generate_model, generate_sdf, mesh_path, model_path
+from hand_drake.params.upenn_hand import FINGERS, GRASP_MODES, UPennHandParams
 from hand_drake.units import CM, DEG
 
 

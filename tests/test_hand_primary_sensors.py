@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from hand_drake.errors import InputError
-from hand_drake.hand.primary_sensors import MOTORS, POTENTIOMETER_JOINTS, MotorEncoders, TendonTension
+from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS, MotorEncoders, TendonTension
+from hand_drake.params.upenn_hand import MOTORS
 
 COUNT = 2 * math.pi / 4000
 

@@ -12,6 +12,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from hand_drake.errors import InputError
+from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.sensors import upenn_hand_sensors as hand_sensors
 
 FRICTION = CoulombFriction(0.8, 0.6)
@@ -22,7 +23,7 @@ def test_arrays_have_the_taxel_counts_and_pitches_of_appendix_c():
     arrays = {c.name: c for c in hand_sensors.tactile_arrays()}
     assert len(arrays) == 10
     assert arrays["hand_palm_tactile"].num_taxels == 630
-    for finger in hand_sensors.FINGERS:
+    for finger in FINGERS:
         link1 = arrays[f"hand_{finger}_link1_tactile"]
         curved = arrays[f"hand_{finger}_tip_curved_tactile"]
         flat = arrays[f"hand_{finger}_tip_flat_tactile"]
@@ -32,7 +33,7 @@ def test_arrays_have_the_taxel_counts_and_pitches_of_appendix_c():
         assert curved.frame_name == flat.frame_name == f"hand_{finger}_tip_tactile"
     assert sum(c.num_taxels for c in arrays.values()) == 630 + 3 * (72 + 165 + 54)
     sensors = hand_sensors.force_torque_sensors()
-    assert [s.frame_name for s in sensors] == [f"hand_{f}_tip_ft" for f in hand_sensors.FINGERS]
+    assert [s.frame_name for s in sensors] == [f"hand_{f}_tip_ft" for f in FINGERS]
     assert sensors[0].geometry_names == ("hand_thumb_tip_pad", "hand_thumb_tip")
 
 
@@ -67,7 +68,7 @@ def _stand_in_hand():
     plant.RegisterCollisionGeometry(palm, RigidTransform([0, 0, -0.005]), Box(0.1, 0.06, 0.01), "hand_palm_pad",
                                     FRICTION)
     plant.AddFrame(FixedOffsetFrame("hand_palm_tactile", palm.body_frame(), RigidTransform()))
-    for k, finger in enumerate(hand_sensors.FINGERS):
+    for k, finger in enumerate(FINGERS):
         y = 0.1 * (k + 1)
         link1 = welded(f"hand_{finger}_link1", RigidTransform([0.0, y, 0.0]))
         plant.RegisterCollisionGeometry(link1, RigidTransform([0, 0, -0.005]), Box(0.06, 0.02, 0.01),

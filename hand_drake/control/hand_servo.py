@@ -78,8 +78,8 @@ from hand_drake.control.hand_panic import HandPanicLimits, hand_trip_cause
 from hand_drake.control.panic import NOT_TRIPPED_TIME_S, PanicCause, PanicLatch
 from hand_drake.control.trajectories import MotionLimits, OnlineTrajectory
 from hand_drake.errors import InputError, require_finite_in_range
-from hand_drake.hand.hand_model import MOTORS
 from hand_drake.params.hand_servo import HandServoParams
+from hand_drake.params.upenn_hand import MOTORS
 
 NUM_FINGERS = len(MOTORS) - 1
 

@@ -34,9 +34,11 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from hand_drake.grasp.observation import FINGERS, MOTOR_MODES, Observation
+from hand_drake.control.hand_commands import MOTOR_MODES
+from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.sequencer import Sequencer, SequencerState
 from hand_drake.params.rates import Rates
+from hand_drake.params.upenn_hand import FINGERS
 
 STATUS_SIZE = 5
 _SERVO_MODE_CODE = {name: code for code, name in enumerate(MOTOR_MODES)}

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hand_drake.grasp.observation import FINGERS
+from hand_drake.params.upenn_hand import FINGERS
 
 # Conservative friction coefficient the supervisor assumes (it cannot sense μ).
 ASSUMED_FRICTION = 0.3

@@ -1,11 +1,12 @@
-"""What the supervisor senses each 28 ms tick, and what it commands the hand to do.
+"""What the supervisor senses each 28 ms tick (what it commands the hand to do is
+:mod:`hand_drake.control.hand_commands`).
 
 The supervisor reads the primary sensors through the hand servo's outputs and the
 secondary sensors (tactile arrays, fingertip force/moment) directly (App. C, Fig. 27);
 it never reads the simulator's ground truth.
 
-Finger order everywhere: ``FINGERS = (thumb, finger_a, finger_b)``; motor order
-``MOTORS = FINGERS + (palm,)``.
+Finger and motor order everywhere: :data:`hand_drake.params.upenn_hand.FINGERS` and
+:data:`~hand_drake.params.upenn_hand.MOTORS`.
 """
 
 from __future__ import annotations
@@ -13,10 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-
-FINGERS = ("thumb", "finger_a", "finger_b")
-MOTORS = FINGERS + ("palm",)
-MOTOR_MODES = ("position", "velocity", "force", "torque")
 
 
 @dataclass
@@ -78,40 +75,3 @@ class Observation:
     def finger_contacts(self) -> np.ndarray:
         """(3, 2) bool: link 1 and link 2 of each finger sense contact."""
         return np.stack([self.link1_contact, self.link2_contact], axis=1)
-
-
-@dataclass(frozen=True)
-class MotorCommand:
-    """One hand motor's servo command (App. C: position, velocity and force control).
-
-    ``mode``: ``position`` (``setpoint`` motor rad, jerk-limited move), ``velocity``
-    (motor rad/s), ``force`` (tendon torque about joint 2, N·m; the palm motor has no
-    tendon sensor, so for it ``force`` is motor torque), ``torque`` (motor N·m, open loop).
-    """
-
-    mode: str = "position"
-    setpoint: float = 0.0
-
-    def __post_init__(self):
-        from hand_drake.errors import InputError
-
-        if self.mode not in MOTOR_MODES:
-            raise InputError(f"motor mode must be one of {', '.join(MOTOR_MODES)}; got {self.mode!r}")
-        if not np.isfinite(self.setpoint):
-            raise InputError(f"motor setpoint must be finite, got {self.setpoint!r}")
-
-
-@dataclass(frozen=True)
-class HandCommand:
-    """Commands for the four motors, in ``MOTORS`` order."""
-
-    motors: tuple = (MotorCommand(), MotorCommand(), MotorCommand(), MotorCommand())
-
-    def with_motor(self, index: int, command: MotorCommand) -> "HandCommand":
-        motors = list(self.motors)
-        motors[index] = command
-        return HandCommand(tuple(motors))
-
-    def with_fingers(self, commands) -> "HandCommand":
-        """Replaces the three finger motors' commands (palm unchanged)."""
-        return HandCommand(tuple(commands) + (self.motors[3],))

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hand_drake.grasp.observation import FINGERS
+from hand_drake.params.upenn_hand import FINGERS
 
 _PRIMITIVE_COLOURS = {"reset": "#dddddd", "approach": "#e8f0ff", "reach": "#d0e4ff", "flex": "#ffe0c0",
                       "closure": "#f0d0ff", "squeeze": "#ffd0d0", "retract": "#d8f5d8", "hold": "#c0ecc0",

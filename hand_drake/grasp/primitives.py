@@ -34,9 +34,10 @@ import math
 
 import numpy as np
 
+from hand_drake.control.hand_commands import MotorCommand
 from hand_drake.errors import InputError
-from hand_drake.grasp.observation import FINGERS, MotorCommand
 from hand_drake.grasp.sequencer import Outcome
+from hand_drake.params.upenn_hand import FINGERS
 
 
 class Primitive:

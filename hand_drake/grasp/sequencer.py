@@ -14,7 +14,8 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field
 
-from hand_drake.grasp.observation import HandCommand, Observation
+from hand_drake.control.hand_commands import HandCommand
+from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.program import ABORT, GraspProgram
 
 # Instant primitives (goto, next_approach, closure, finish) may chain within one tick;

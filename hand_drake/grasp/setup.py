@@ -13,8 +13,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hand_drake.control.hand_commands import HandCommand, MotorCommand
 from hand_drake.grasp.approach import ObjectEstimate
-from hand_drake.grasp.observation import HandCommand, MotorCommand, Observation
+from hand_drake.grasp.observation import Observation
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
 from hand_drake.units import CM, DEG
 

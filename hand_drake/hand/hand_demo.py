@@ -23,7 +23,7 @@ from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING, check_break_torque
 from hand_drake.hand.hand_bench import HandBench, Peg
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
-from hand_drake.hand.upenn_hand_sdf import FINGERS
+from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
 from hand_drake.units import CM, MS

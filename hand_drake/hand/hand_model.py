@@ -17,13 +17,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from hand_drake.errors import InputError
-from hand_drake.hand.upenn_hand_sdf import FINGERS, JOINT_ORDER, MODEL_RELATIVE_PATH
-from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
+from hand_drake.hand.upenn_hand_sdf import JOINT_ORDER, MODEL_RELATIVE_PATH
+from hand_drake.params.upenn_hand import FINGERS, UPennHandParams, check_finger, grasp_mode_palm_angle
 
 MODEL_INSTANCE_NAME = "upenn_hand"
 PALM_JOINTS = ("hand_palm_joint_a", "hand_palm_joint_b")
-# The hand's four motors, in the order of every per-motor vector (drives, encoders, servo).
-MOTORS = FINGERS + ("palm",)
 # Actuated joints in the plant's actuator order (the model file fixes it, JOINT_ORDER).
 ACTUATED_JOINTS = JOINT_ORDER[:-1]
 # Collision geometry names on each finger (see the model README).
@@ -34,8 +32,7 @@ SENSOR_FRAMES = ("hand_palm_tactile",) + tuple(
 
 def finger_joint_names(finger: str) -> tuple:
     """(joint 1, joint 2) names of ``finger``; raises InputError for an unknown finger."""
-    if finger not in FINGERS:
-        raise InputError(f"finger must be one of {', '.join(FINGERS)}; got {finger!r}")
+    check_finger(finger)
     return (f"hand_{finger}_joint_1", f"hand_{finger}_joint_2")
 
 

@@ -45,10 +45,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hand_drake.hand.breakaway_clutch import BreakawayFingerDrive
-from hand_drake.hand.hand_model import MOTORS, PALM_JOINTS, UPennHandModel, finger_joint_names
+from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
 from hand_drake.hand.palm_drive import PalmDrive
 from hand_drake.hand.primary_sensors import JointPotentiometers, MotorEncoders, TendonTension
-from hand_drake.hand.upenn_hand_sdf import FINGERS
+from hand_drake.params.upenn_hand import FINGERS, MOTORS
 from hand_drake.params.hand_servo import HandServoParams
 
 

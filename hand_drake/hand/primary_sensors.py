@@ -27,8 +27,8 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.errors import InputError, require_finite_in_range
-from hand_drake.hand.hand_model import MOTORS, PALM_JOINTS, UPennHandModel, finger_joint_names
-from hand_drake.hand.upenn_hand_sdf import FINGERS
+from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
+from hand_drake.params.upenn_hand import FINGERS, MOTORS
 
 # Joint order of the potentiometer vector (and of ``hand.joint_position_measured``).
 POTENTIOMETER_JOINTS = tuple(j for f in FINGERS for j in finger_joint_names(f)) + (PALM_JOINTS[0],)

@@ -70,7 +70,7 @@ def render(mode: str, path):
     from pydrake.systems.framework import DiagramBuilder
 
     from hand_drake.hand.hand_model import add_upenn_hand, finger_joint_names, set_grasp_mode
-    from hand_drake.hand.upenn_hand_sdf import FINGERS
+    from hand_drake.params.upenn_hand import FINGERS
 
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.875e-3), builder)

@@ -26,13 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
-from hand_drake.params.upenn_hand import UPennHandParams
+from hand_drake.params.upenn_hand import FINGERS, UPennHandParams
 
 MODEL_RELATIVE_PATH = "upenn_hand/upenn_hand.sdf"
 # Collision meshes of the crowned pads, beside the SDF (which names them relatively).
 MESH_DIR = "meshes"
-FINGERS = ("thumb", "finger_a", "finger_b")
-MOVABLE_FINGERS = ("finger_a", "finger_b")
 # Joint order in the file, hence of the plant's hand actuators: the three fingers' joints
 # 1 and 2, then the palm DOF (joint b mimics joint a and has no actuator).
 JOINT_ORDER = tuple(f"hand_{f}_joint_{i}" for f in FINGERS for i in (1, 2)) + (

@@ -27,7 +27,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from hand_drake.errors import InputError
 from hand_drake.units import CM, DEG, G, KG, MM
+
+# The fingers, in the order of every per-finger vector: the thumb, fixed to the palm, and
+# the two movable fingers, which the palm DOF turns about their lobes (ch. 3).
+FINGERS = ("thumb", "finger_a", "finger_b")
+MOVABLE_FINGERS = ("finger_a", "finger_b")
+# The hand's four motors, in the order of every per-motor vector (drives, encoders, servo).
+MOTORS = FINGERS + ("palm",)
+
+
+def check_finger(finger: str) -> str:
+    """``finger`` if it names one of :data:`FINGERS`, else InputError naming them."""
+    if finger not in FINGERS:
+        raise InputError(f"finger must be one of {', '.join(FINGERS)}; got {finger!r}")
+    return finger
 
 
 @dataclass(frozen=True)
@@ -372,8 +387,6 @@ class UPennHandParams:
 
 def grasp_mode_palm_angle(mode: str) -> float:
     """ψ (rad) for a grasp mode name; raises InputError naming the allowed modes."""
-    from hand_drake.errors import InputError
-
     try:
         return GRASP_MODE_PALM_ANGLE_RAD[mode]
     except KeyError:

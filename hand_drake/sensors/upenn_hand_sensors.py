@@ -41,24 +41,17 @@ from __future__ import annotations
 import math
 
 from hand_drake.errors import InputError
-from hand_drake.params.upenn_hand import FingerGeometry
+from hand_drake.params.upenn_hand import FINGERS, FingerGeometry, check_finger
 from hand_drake.sensors.fingertip_force_torque import ForceTorqueSensorConfig
 from hand_drake.sensors.tactile_array import TactileArrayConfig
 from hand_drake.units import MM
 
-FINGERS = ("thumb", "finger_a", "finger_b")
 TAXEL_PITCH_M = 2.5 * MM  # App. C: 2.5 mm (0.100 in)
 TIP_TAXEL_PITCH_M = 1.25 * MM  # App. C: 1.25 mm (0.050 in)
 
 
 def _scoped(name: str, model_instance: str | None) -> str:
     return f"{model_instance}::{name}" if model_instance else name
-
-
-def _check_finger(finger: str) -> str:
-    if finger not in FINGERS:
-        raise InputError(f"finger must be one of {', '.join(FINGERS)}, got {finger!r}")
-    return finger
 
 
 def palm_array(model_instance: str | None = None) -> TactileArrayConfig:
@@ -71,7 +64,7 @@ def palm_array(model_instance: str | None = None) -> TactileArrayConfig:
 
 def link1_array(finger: str, model_instance: str | None = None) -> TactileArrayConfig:
     """Joint-one array on the inner face of link 1: 72 taxels = 6 × 12 at 2.5 mm (App. C)."""
-    name = f"hand_{_check_finger(finger)}_link1_tactile"
+    name = f"hand_{check_finger(finger)}_link1_tactile"
     return TactileArrayConfig(
         name=name, frame_name=_scoped(name, model_instance), rows=6, cols=12, pitch_m=TAXEL_PITCH_M,
         geometry_names=(_scoped(f"hand_{finger}_link1_pad", model_instance),))
@@ -81,7 +74,7 @@ def tip_flat_array(finger: str, model_instance: str | None = None) -> TactileArr
     """Fingertip array, flat part on link 2's palmar face: 54 taxels = 6 × 9 at 2.5 mm."""
     rows, cols = 6, 9
     return TactileArrayConfig(
-        name=f"hand_{_check_finger(finger)}_tip_flat_tactile",
+        name=f"hand_{check_finger(finger)}_tip_flat_tactile",
         frame_name=_scoped(f"hand_{finger}_tip_tactile", model_instance),
         rows=rows, cols=cols, pitch_m=TAXEL_PITCH_M,
         offset_xyz_m=(-cols * TAXEL_PITCH_M / 2.0, 0.0, FingerGeometry().tip_radius_m),
@@ -91,7 +84,7 @@ def tip_flat_array(finger: str, model_instance: str | None = None) -> TactileArr
 def tip_curved_array(finger: str, model_instance: str | None = None) -> TactileArrayConfig:
     """Fingertip array, curved part: 165 taxels = 11 × 15 at 1.25 mm on the 6 mm tip radius."""
     return TactileArrayConfig(
-        name=f"hand_{_check_finger(finger)}_tip_curved_tactile",
+        name=f"hand_{check_finger(finger)}_tip_curved_tactile",
         frame_name=_scoped(f"hand_{finger}_tip_tactile", model_instance),
         rows=11, cols=15, pitch_m=TIP_TAXEL_PITCH_M,
         patch="cylindrical", radius_m=FingerGeometry().tip_radius_m, arc_center_rad=math.pi / 2,
@@ -100,7 +93,7 @@ def tip_curved_array(finger: str, model_instance: str | None = None) -> TactileA
 
 def tip_force_torque(finger: str, model_instance: str | None = None) -> ForceTorqueSensorConfig:
     """Fingertip force/moment sensor S, carrying both parts of the fingertip array."""
-    name = f"hand_{_check_finger(finger)}_tip_ft"
+    name = f"hand_{check_finger(finger)}_tip_ft"
     return ForceTorqueSensorConfig(
         name=name, frame_name=_scoped(name, model_instance),
         geometry_names=(_scoped(f"hand_{finger}_tip_pad", model_instance),

@@ -123,7 +123,7 @@ def apply_faults(builder, scenario, *, plant, hand_systems, sensors, object_body
     ``hand_systems.outputs["motor_position_measured"]`` to the noisy reading."""
     from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 
-    from hand_drake.hand.hand_model import MOTORS
+    from hand_drake.params.upenn_hand import MOTORS
 
     faults = scenario.faults
     added = {}

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hand_drake.grasp.observation import FINGERS
+from hand_drake.params.upenn_hand import FINGERS
 
 STEPS = ("reset", "preshape", "approach", "reach", "flex", "finish")
 

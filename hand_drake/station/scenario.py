@@ -170,7 +170,7 @@ class FaultsConfig:
     knock_duration_s: float = 0.007
 
     def __post_init__(self):
-        from hand_drake.hand.hand_model import MOTORS
+        from hand_drake.params.upenn_hand import MOTORS
 
         require_finite_in_range("faults.encoder_noise_counts", self.encoder_noise_counts, 0.0, 1000.0, unit="counts")
         require_finite_in_range("faults.motor_torque_fraction", self.motor_torque_fraction, 0.0, 1.0)
