@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.transforms import rigid_transform_rows
 
 MODES = ("joint", "line", "stop")
 
@@ -153,24 +154,6 @@ class ArmCommand:
     def line_limits(self) -> tuple:
         """(speed m/s, acceleration m/s², jerk m/s³) along the line (line mode)."""
         return (self.line_max_speed_m_per_s, self.line_max_acceleration_m_per_s2, self.line_max_jerk_m_per_s3)
-
-
-def rigid_transform_rows(X, name: str) -> tuple:
-    """``X`` (4×4 array-like or pydrake RigidTransform) as 4 rows of 4 floats, or
-    InputError naming ``name`` when it is not a finite rigid transform."""
-    if hasattr(X, "GetAsMatrix4"):
-        X = X.GetAsMatrix4()
-    try:
-        X = np.asarray(X, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a 4×4 rigid transform, got {X!r}") from None
-    if X.shape != (4, 4) or not np.all(np.isfinite(X)):
-        raise InputError(f"{name} must be a finite 4×4 rigid transform, got shape {X.shape}")
-    R = X[:3, :3]
-    if (np.abs(R.T @ R - np.eye(3)).max() > 1e-9 or abs(np.linalg.det(R) - 1.0) > 1e-9
-            or np.abs(X[3] - [0.0, 0.0, 0.0, 1.0]).max() > 0.0):
-        raise InputError(f"{name} must be a rigid transform (orthonormal rotation with det +1, last row 0 0 0 1)")
-    return tuple(tuple(float(x) for x in row) for row in X)
 
 
 def _unit_vector(d, name: str) -> tuple:

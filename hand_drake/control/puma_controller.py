@@ -52,7 +52,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.control.arm_command import (
     DEFAULT_LINE_MAX_ACCELERATION_M_PER_S2, DEFAULT_LINE_MAX_JERK_M_PER_S3, DEFAULT_LINE_MAX_SPEED_M_PER_S,
-    ArmCommand, rigid_transform_rows)
+    ArmCommand)
 from hand_drake.control.arm_panic import ArmPanicLimits, arm_stop_time_bound_s, arm_trip_cause
 from hand_drake.control.cartesian_line import CartesianLine, LineReach, extend_reach, joint_reference, start_reach
 from hand_drake.control.panic import PanicCause, PanicLatch
@@ -60,6 +60,7 @@ from hand_drake.control.trajectories import KinematicState, MotionLimits, Planne
 from hand_drake.errors import InputError
 from hand_drake.params.puma560 import PUMA560
 from hand_drake.params.rates import Rates
+from hand_drake.transforms import rigid_transform_rows
 from hand_drake.units import DEG
 
 NUM_JOINTS = 6

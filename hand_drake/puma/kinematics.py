@@ -40,6 +40,7 @@ import numpy as np
 
 from hand_drake.errors import InputError
 from hand_drake.params.puma560 import PUMA560, Puma560Params
+from hand_drake.transforms import rigid_transform_matrix
 
 # Below this |sin θ5| the wrist is treated as singular. The orientation error of keeping θ4
 # arbitrary is at most π·|sin θ5|, far below the 1e-9 rad accuracy the tests ask for.
@@ -103,7 +104,7 @@ def tool_jacobian(q, X_ET=None, params: Puma560Params = PUMA560) -> np.ndarray:
     poses = dh_frame_poses(q, params)
     X_CE = np.eye(4)
     X_CE[2, 3] = params.flange_offset_m
-    X_AT = poses[-1] @ X_CE @ (np.eye(4) if X_ET is None else _as_pose(X_ET, "X_ET"))
+    X_AT = poses[-1] @ X_CE @ (np.eye(4) if X_ET is None else rigid_transform_matrix(X_ET, "X_ET"))
     J = np.empty((6, 6))
     p = X_AT[:3, 3]
     for i in range(6):
@@ -142,7 +143,7 @@ def inverse_kinematics(X_AE, params: Puma560Params = PUMA560, *,
     Raises :class:`UnreachablePoseError` when the wrist centre is out of reach. The angles
     are brought into the joint ranges nearest ``q_reference`` (default: nearest 0).
     """
-    X_AE = _as_pose(X_AE, "X_AE")
+    X_AE = rigid_transform_matrix(X_AE, "X_AE")
     X_AC = X_AE.copy()
     X_AC[:3, 3] = X_AE[:3, 3] - params.flange_offset_m * X_AE[:3, 2]
     return _inverse_kinematics_wrist(X_AC, params, theta4_singular_rad, q_reference)
@@ -151,7 +152,7 @@ def inverse_kinematics(X_AE, params: Puma560Params = PUMA560, *,
 def inverse_kinematics_wrist(X_AC, params: Puma560Params = PUMA560, *,
                              theta4_singular_rad: float = 0.0, q_reference=None) -> list:
     """All 8 solutions for the wrist-centre pose ``X_AC`` (DH frame 6, 4×4, in frame A)."""
-    return _inverse_kinematics_wrist(_as_pose(X_AC, "X_AC"), params, theta4_singular_rad, q_reference)
+    return _inverse_kinematics_wrist(rigid_transform_matrix(X_AC, "X_AC"), params, theta4_singular_rad, q_reference)
 
 
 def _inverse_kinematics_wrist(X_AC, params, theta4_singular_rad, q_reference) -> list:
@@ -326,17 +327,6 @@ def _puma_geometry(params: Puma560Params):
     if alphas != [90.0, 0.0, -90.0, 90.0, -90.0, 0.0] or any(abs(x) > 0.0 for x in zero):
         raise ValueError("closed-form PUMA inverse kinematics needs the PUMA 560 DH structure")
     return dh[0].d_m, dh[1].a_m, dh[2].d_m, dh[2].a_m, dh[3].d_m
-
-
-def _as_pose(X, name: str) -> np.ndarray:
-    X = np.asarray(X, dtype=float)
-    if X.shape != (4, 4) or not np.all(np.isfinite(X)):
-        raise InputError(f"{name} must be a finite 4×4 homogeneous transform, got shape {X.shape}")
-    R = X[:3, :3]
-    if (np.abs(R.T @ R - np.eye(3)).max() > 1e-9 or abs(np.linalg.det(R) - 1.0) > 1e-9
-            or np.abs(X[3] - [0.0, 0.0, 0.0, 1.0]).max() > 0.0):
-        raise InputError(f"{name} must be a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1)")
-    return X
 
 
 def _as_joint_vector(q, name: str) -> np.ndarray:
