@@ -1,4 +1,4 @@
-"""The bad-input catalogue (issue 7 item 3): wrong types, out-of-range values, unknown
+"""The bad-input catalogue: wrong types, out-of-range values, unknown
 names, inconsistent rates, malformed and missing files, a payload over the limit, across
 the CLI (every subcommand), the scenario YAML and the public Python API.
 

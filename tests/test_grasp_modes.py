@@ -1,4 +1,4 @@
-"""Each grasp mode of Fig. 7 grasps, lifts and holds its default object (issue 6, item 4),
+"""Each grasp mode of Fig. 7 grasps, lifts and holds its default object,
 and the egg and the hammer are held by their breakaway settings (ch. 4, App. A).
 
 Success is the episode's ground-truth judgement (lifted ≥ 10 cm, held 1 s with < 5 mm and

@@ -2,7 +2,7 @@
 
 Runs the same campaign (``--trials`` trials sampled from the scenario's ``campaign``
 section, seed 0) once with one worker and once with two, and reports trials per minute
-of wall time and the ratio (issue 7 target: 2 workers ≥ 1.7× 1 worker), with the mean
+of wall time and the ratio (target: 2 workers ≥ 1.7× 1 worker), with the mean
 wall time per trial process (interpreter start, imports, station build, simulation).
 By default trials are short (``--sim-time`` 2 s of simulated time, the reset and the
 start of the approach), so that the benchmark takes a minute; ``--full`` runs the
@@ -14,13 +14,15 @@ than two cores busy with the same CPU time per trial.
 
 from __future__ import annotations
 
-import argparse
 import os
 import resource
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, cpu_model
+from hand_drake.errors import InputError, require_finite_in_range
 
 
 def _children_cpu_s() -> float:
@@ -51,7 +53,6 @@ def run_benchmark(num_trials: int = 12, sim_time_s: float | None = 2.0, scenario
     scenario's ``max_sim_time_s``."""
     from dataclasses import replace
 
-    from hand_drake.benchmarks.planar import cpu_model
     from hand_drake.station.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
@@ -95,33 +96,21 @@ def format_table(report: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m hand_drake.benchmarks.campaign",
-                                     description=__doc__.splitlines()[0])
+    parser = benchmark_parser("campaign", __doc__)
     parser.add_argument("--trials", type=int, default=12, help="trials per campaign (default 12)")
     length = parser.add_mutually_exclusive_group()
     length.add_argument("--sim-time", type=float, default=2.0, metavar="S",
                         help="simulated seconds per trial (default 2: short trials)")
     length.add_argument("--full", action="store_true", help="whole episodes (the scenario's max_sim_time_s)")
     parser.add_argument("--scenario", default="defaults", help="shipped scenario name or YAML file")
-    parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
-    args = parser.parse_args(argv)
-    from hand_drake.errors import InputError, require_finite_in_range
-    from hand_drake.io import check_output_path, write_json_report
 
-    try:
+    def prepare(args):
         if not 1 <= args.trials <= 10_000:
             raise InputError(f"--trials must be an integer in [1, 10000], got {args.trials}")
         sim_time = None if args.full else require_finite_in_range("--sim-time", args.sim_time, 0.01, 3600.0, unit="s")
-        path = check_output_path("--json", args.json, (".json",)) if args.json else None
-        report = run_benchmark(args.trials, sim_time, args.scenario)
-    except InputError as e:
-        sys.stderr.write(f"{parser.prog}: error: {e}\n")
-        return 2
-    print(format_table(report))
-    if path is not None:
-        write_json_report(path, report)
-    return 0
+        return args.trials, sim_time, args.scenario
 
+    return benchmark_main(parser, argv, prepare, run_benchmark, format_table)
 
 if __name__ == "__main__":
     raise SystemExit(main())

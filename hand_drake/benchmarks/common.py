@@ -1,19 +1,33 @@
-"""What the station benchmarks share: the machine they ran on, a text table, the physics
-floor (the station's plant stepped with constant inputs), and argument checks.
+"""What the benchmarks share: the command-line frame of their ``main`` (:func:`benchmark_main`),
+the machine they ran on, a text table, the physics floor (the station's plant stepped with
+constant inputs), and argument checks.
 
 Public tools only: ``time.perf_counter`` for wall time, ``resource.getrusage`` for memory.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import platform
 import resource
 import sys
 import time
 
-from hand_drake.benchmarks.planar import cpu_model
 from hand_drake.errors import InputError
+from hand_drake.io import check_output_path, write_json_report
+
+
+def cpu_model() -> str:
+    """The CPU's model name (lscpu's "Model name"), or the platform's processor string."""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.lower().startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
 
 
 def machine() -> dict:
@@ -108,3 +122,28 @@ def positive(name: str, value, *, integer: bool = False):
 def fail(prog: str, error: Exception) -> int:
     sys.stderr.write(f"{prog}: error: {error}\n")
     return 2
+
+
+def benchmark_parser(name: str, doc: str) -> argparse.ArgumentParser:
+    """The argument parser of ``python -m hand_drake.benchmarks.<name>``, described by the
+    first line of ``doc`` (the module's docstring)."""
+    return argparse.ArgumentParser(prog=f"python -m hand_drake.benchmarks.{name}", description=doc.splitlines()[0])
+
+
+def benchmark_main(parser: argparse.ArgumentParser, argv, prepare, run, render) -> int:
+    """A benchmark's ``main``: adds ``--json PATH`` to ``parser``, parses ``argv``, checks the
+    arguments (``prepare(args)`` returns the arguments of ``run``), runs ``run(*inputs)``,
+    prints ``render(report)`` and writes the report as JSON when asked. An InputError from
+    the checks or the run is one ``prog: error: ...`` line on stderr and exit status 2."""
+    parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
+    args = parser.parse_args(argv)
+    try:
+        inputs = prepare(args)
+        path = check_output_path("--json", args.json, (".json",)) if args.json else None
+        report = run(*inputs)
+    except InputError as e:
+        return fail(parser.prog, e)
+    print(render(report))
+    if path is not None:
+        write_json_report(path, report)
+    return 0

@@ -1,4 +1,4 @@
-"""Real-time factor and peak memory of a whole grasp episode (issue 7 item 4):
+"""Real-time factor and peak memory of a whole grasp episode:
 ``python -m hand_drake.benchmarks.episode [--runs 3] [--scenario defaults] [--json PATH]``.
 
 Each run is :func:`~hand_drake.grasp.episode.run_episode` on the scenario (by default the
@@ -8,19 +8,21 @@ so that each has one core and starts cold, as ``hand-drake grasp`` does. Per run
 records the simulated time, the wall time of the simulation (the build is separate), the
 CPU time of the episode (build and simulation), and the process's peak resident memory
 (``resource.getrusage(RUSAGE_SELF).ru_maxrss``, build included). The table gives the
-median real-time factor (simulated s per wall s; issue 7 target ≥ 2) and the largest
+median real-time factor (simulated s per wall s; target ≥ 2) and the largest
 peak memory (target < 1 GB).
 """
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import time
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
 from multiprocessing import get_context
 
-from hand_drake.benchmarks.common import fail, format_table, machine, machine_line, peak_rss_MB, positive
+from hand_drake.benchmarks.common import (benchmark_main, benchmark_parser, format_table, machine, machine_line,
+                                          peak_rss_MB, positive)
+from hand_drake.station.scenario import load_scenario
 
 TARGET_REALTIME_FACTOR = 2.0
 TARGET_PEAK_MEMORY_MB = 1024.0
@@ -77,34 +79,20 @@ def format_report(report: dict) -> str:
 
 
 def main(argv=None) -> int:
-    prog = "python -m hand_drake.benchmarks.episode"
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    parser = benchmark_parser("episode", __doc__)
     parser.add_argument("--runs", type=int, default=3, help="episodes, each in its own process (default 3)")
     parser.add_argument("--scenario", default="defaults", help="shipped scenario name or YAML path")
     parser.add_argument("--max-sim-time", type=float, default=None, metavar="S",
                         help="end each episode after S simulated seconds (default: the scenario's)")
-    parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
-    args = parser.parse_args(argv)
-    from dataclasses import replace
 
-    from hand_drake.errors import InputError
-    from hand_drake.io import check_output_path, write_json_report
-    from hand_drake.station.scenario import load_scenario
-
-    try:
+    def prepare(args):
         positive("runs", args.runs, integer=True)
         scenario = load_scenario(args.scenario)
         if args.max_sim_time is not None:
             scenario = replace(scenario, max_sim_time_s=positive("max-sim-time", args.max_sim_time))
-        path = check_output_path("--json", args.json, (".json",)) if args.json else None
-    except InputError as e:
-        return fail(prog, e)
-    report = run_benchmark(args.runs, scenario)
-    print(format_report(report))
-    if path is not None:
-        write_json_report(path, report)
-    return 0
+        return args.runs, scenario
 
+    return benchmark_main(parser, argv, prepare, run_benchmark, format_report)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -14,13 +14,14 @@ Measures (best of ``--repeat`` runs, wall time on this machine):
 
 from __future__ import annotations
 
-import argparse
 import math
 import platform
-import sys
 import time
 
 import numpy as np
+
+from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, cpu_model
+from hand_drake.errors import InputError
 
 
 def _best_time(fn, repeat):
@@ -30,18 +31,6 @@ def _best_time(fn, repeat):
         out = fn()
         best = min(best, time.perf_counter() - t0)
     return best, out
-
-
-def cpu_model() -> str:
-    """The CPU's model name (lscpu's "Model name"), or the platform's processor string."""
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            for line in f:
-                if line.lower().startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def random_grasps(n, hand, rng):
@@ -118,32 +107,23 @@ def format_table(report: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m hand_drake.benchmarks.planar", description=__doc__.splitlines()[0])
+    parser = benchmark_parser("planar", __doc__)
     parser.add_argument("--eq6-size", type=int, default=200_000)
     parser.add_argument("--closure-size", type=int, default=100_000)
     parser.add_argument("--lp-size", type=int, default=300)
     parser.add_argument("--plan-angles", type=int, default=72)
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
-    args = parser.parse_args(argv)
-    from hand_drake.errors import InputError
-    from hand_drake.io import check_output_path, write_json_report
 
-    try:
-        for name in ("eq6_size", "closure_size", "lp_size", "plan_angles", "repeat"):
+    def prepare(args):
+        sizes = ("eq6_size", "closure_size", "lp_size", "plan_angles", "repeat")
+        for name in sizes:
             if getattr(args, name) < 1:
                 raise InputError(f"--{name.replace('_', '-')} must be at least 1")
         if args.lp_size > args.closure_size:
             raise InputError("--lp-size must not exceed --closure-size")
-        path = check_output_path("--json", args.json, (".json",)) if args.json else None
-    except InputError as e:
-        sys.stderr.write(f"{parser.prog}: error: {e}\n")
-        return 2
-    report = run_benchmark(args.eq6_size, args.closure_size, args.lp_size, args.plan_angles, args.repeat)
-    print(format_table(report))
-    if path is not None:
-        write_json_report(path, report)
-    return 0
+        return tuple(getattr(args, name) for name in sizes)
+
+    return benchmark_main(parser, argv, prepare, run_benchmark, format_table)
 
 
 if __name__ == "__main__":

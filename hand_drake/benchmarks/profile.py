@@ -8,18 +8,18 @@ name, so the table shows, per system: calls, total wall time, mean per call and 
 of the run. What the callbacks do not account for is the C++ side — the MultibodyPlant's
 discrete step (SAP), geometry queries, contact results, the Drake primitives (Multiplexer,
 MatrixGain, ZeroOrderHold, loggers) and the framework's event dispatch — and is listed as
-one row. The timers cost ≈ 0.2 µs per call, far below the callbacks they time.
+one row.
 """
 
 from __future__ import annotations
 
-import argparse
 import functools
 import time
 from collections import defaultdict
 from contextlib import contextmanager
 
-from hand_drake.benchmarks.common import fail, format_table, machine, machine_line, positive
+from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, format_table, machine, machine_line, positive
+from hand_drake.station.scenario import load_scenario
 
 
 def leaf_system_classes() -> list:
@@ -128,28 +128,14 @@ def format_report(report: dict) -> str:
 
 
 def main(argv=None) -> int:
-    prog = "python -m hand_drake.benchmarks.profile"
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    parser = benchmark_parser("profile", __doc__)
     parser.add_argument("--duration", type=float, default=5.0, help="simulated seconds (default 5)")
     parser.add_argument("--scenario", default="defaults", help="shipped scenario name or YAML path")
-    parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
-    args = parser.parse_args(argv)
-    from hand_drake.errors import InputError
-    from hand_drake.io import check_output_path, write_json_report
-    from hand_drake.station.scenario import load_scenario
 
-    try:
-        positive("duration", args.duration)
-        scenario = load_scenario(args.scenario)
-        path = check_output_path("--json", args.json, (".json",)) if args.json else None
-    except InputError as e:
-        return fail(prog, e)
-    report = run_benchmark(args.duration, scenario)
-    print(format_report(report))
-    if path is not None:
-        write_json_report(path, report)
-    return 0
+    def prepare(args):
+        return positive("duration", args.duration), load_scenario(args.scenario)
 
+    return benchmark_main(parser, argv, prepare, run_benchmark, format_report)
 
 if __name__ == "__main__":
     raise SystemExit(main())

@@ -1,4 +1,4 @@
-"""The full station against its physics floor (issue 5 item 9, issue 7 item 4):
+"""The full station against its physics floor:
 ``python -m hand_drake.benchmarks.station_vs_physics [--duration 5] [--repeat 3] [--json PATH]``.
 
 * **station**: the whole diagram of :func:`~hand_drake.station.builder.build_station`
@@ -12,17 +12,17 @@
   (:func:`~hand_drake.benchmarks.common.physics_floor_s_per_s`).
 
 Both run in this process, alternately, ``--repeat`` times; the table gives the medians of
-wall time per simulated second and their ratio (issue 7 target: ≤ 1.25).
+wall time per simulated second and their ratio (target: ≤ 1.25).
 """
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import time
 
-from hand_drake.benchmarks.common import (fail, format_table, machine, machine_line, physics_floor_s_per_s,
-                                          positive)
+from hand_drake.benchmarks.common import (benchmark_main, benchmark_parser, format_table, machine, machine_line,
+                                          physics_floor_s_per_s, positive)
+from hand_drake.station.scenario import load_scenario
 
 TARGET_RATIO = 1.25
 
@@ -83,30 +83,16 @@ def format_report(report: dict) -> str:
 
 
 def main(argv=None) -> int:
-    prog = "python -m hand_drake.benchmarks.station_vs_physics"
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    parser = benchmark_parser("station_vs_physics", __doc__)
     parser.add_argument("--duration", type=float, default=5.0, help="simulated seconds (default 5)")
     parser.add_argument("--repeat", type=int, default=3, help="runs of each, the median is reported (default 3)")
     parser.add_argument("--scenario", default="defaults", help="shipped scenario name or YAML path")
-    parser.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
-    args = parser.parse_args(argv)
-    from hand_drake.errors import InputError
-    from hand_drake.io import check_output_path, write_json_report
-    from hand_drake.station.scenario import load_scenario
 
-    try:
-        positive("duration", args.duration)
-        positive("repeat", args.repeat, integer=True)
-        scenario = load_scenario(args.scenario)
-        path = check_output_path("--json", args.json, (".json",)) if args.json else None
-    except InputError as e:
-        return fail(prog, e)
-    report = run_benchmark(args.duration, args.repeat, scenario)
-    print(format_report(report))
-    if path is not None:
-        write_json_report(path, report)
-    return 0
+    def prepare(args):
+        return positive("duration", args.duration), positive("repeat", args.repeat, integer=True), \
+            load_scenario(args.scenario)
 
+    return benchmark_main(parser, argv, prepare, run_benchmark, format_report)
 
 if __name__ == "__main__":
     raise SystemExit(main())

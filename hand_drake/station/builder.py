@@ -1,5 +1,5 @@
 """The station builder: one typed :class:`~hand_drake.station.scenario.Scenario` in, one
-Drake Diagram out (issue 5).
+Drake Diagram out.
 
 One MultibodyPlant holds the PUMA 560 on the floor, the UPenn Hand welded to its flange
 (``hand_mount`` = ``puma_flange``), a table (and a stand for small objects) and the object.

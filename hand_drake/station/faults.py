@@ -1,4 +1,4 @@
-"""Faults a scenario can inject into the station (issue 7), wired in by the builder.
+"""Faults a scenario can inject into the station, wired in by the builder.
 
 Each fault is spliced into the built station's connections, so no controller or sensor
 knows about it (the supervisor and the servo meet it as the real system would):

@@ -147,7 +147,7 @@ class LoggingConfig:
 
 @dataclass(frozen=True)
 class FaultsConfig:
-    """Faults a trial can inject (issue 7; :mod:`hand_drake.station.faults`); all off by
+    """Faults a trial can inject (:mod:`hand_drake.station.faults`); all off by
     default.
 
     ``tactile_dead``: the palm's tactile array reads nothing. ``encoder_noise_counts``:
