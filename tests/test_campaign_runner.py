@@ -231,16 +231,16 @@ def test_resume_with_other_settings_is_refused_and_changes_nothing(reference, tm
     out.write_bytes(data)
     meta_path(out).write_text(json.dumps(_meta(scenario)))
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
-    with pytest.raises(InputError, match=r"--resume: .* was started with seed 11 \(now 12\)"):
+    with pytest.raises(InputError, match=r"^resume: .* was started with seed 11 \(now 12\); resume it with the same seed, num_trials"):
         _run(scenario, out, seed=12, resume=True)
-    with pytest.raises(InputError, match=r"--trials 4 \(now 5\)"):
+    with pytest.raises(InputError, match=r"num_trials 4 \(now 5\)"):
         _run(scenario, out, num_trials=5, resume=True)
     _, other = _scenario(tmp_path, SHORT_YAML.replace("0.5", "0.25"), "other.yaml")
     with pytest.raises(InputError, match="a different scenario"):
         _run(other, out, resume=True)
-    with pytest.raises(InputError, match=r"--out .*done.csv.* exists .* pass --resume"):
+    with pytest.raises(InputError, match=r"out_path .*done.csv.* exists .* pass resume=True"):
         _run(scenario, out)
-    with pytest.raises(InputError, match=r"--resume: there is no campaign to resume"):
+    with pytest.raises(InputError, match=r"^resume: there is no campaign to resume"):
         _run(scenario, tmp_path / "never.csv", resume=True)
     after = {p.name: p.read_bytes() for p in tmp_path.iterdir() if p.name != "other.yaml"}
     assert after == before

@@ -105,7 +105,7 @@ def read_rows(path, fields, *, num_trials: int | None = None) -> list:
     if not records:
         return []
     if tuple(records[0]) != tuple(fields):
-        raise InputError(f"--resume: {str(path)!r} does not have the columns of a hand_drake campaign file")
+        raise InputError(f"{str(path)!r} does not have the columns of a hand_drake campaign file")
     rows, seen = [], set()
     for record in records[1:]:
         if len(record) != len(fields):
@@ -141,7 +141,7 @@ class _AppendingCsv:
 
 def _describe_meta_difference(old: dict, new: dict) -> str:
     parts = []
-    for key, what in (("seed", "seed"), ("trials", "--trials")):
+    for key, what in (("seed", "seed"), ("trials", "num_trials")):
         if old.get(key) != new.get(key):
             parts.append(f"{what} {old.get(key)!r} (now {new.get(key)!r})")
     if old.get("scenario_sha256") != new.get("scenario_sha256"):
@@ -155,14 +155,14 @@ def _prepare_files(out: Path, meta: dict, resume: bool, num_trials: int) -> list
     meta_file, timing_file = meta_path(out), timing_path(out)
     if resume:
         if not meta_file.is_file():
-            raise InputError(f"--resume: there is no campaign to resume at {str(out)!r} (no {meta_file.name})")
+            raise InputError(f"resume: there is no campaign to resume at {str(out)!r} (no {meta_file.name})")
         try:
             old = json.loads(meta_file.read_text(encoding="utf-8"))
         except (json.JSONDecodeError, UnicodeDecodeError):
-            raise InputError(f"--resume: {str(meta_file)!r} is not a hand_drake campaign record") from None
+            raise InputError(f"resume: {str(meta_file)!r} is not a hand_drake campaign record") from None
         if old != meta:
-            raise InputError(f"--resume: {str(out)!r} was started with {_describe_meta_difference(old, meta)}; "
-                             "resume it with the same --seed, --trials and --scenario")
+            raise InputError(f"resume: {str(out)!r} was started with {_describe_meta_difference(old, meta)}; "
+                             "resume it with the same seed, num_trials and scenario")
         rows = read_rows(out, ROW_FIELDS, num_trials=num_trials)
         done = {r["trial"] for r in rows}
         timings = [t for t in read_rows(timing_file, TIMING_FIELDS) if t["trial"] in done] \
@@ -170,7 +170,7 @@ def _prepare_files(out: Path, meta: dict, resume: bool, num_trials: int) -> list
     else:
         for path in (out, meta_file):
             if path.exists():
-                raise InputError(f"--out {str(out)!r}: {path.name} exists (an earlier campaign); pass --resume "
+                raise InputError(f"out_path {str(out)!r}: {path.name} exists (an earlier campaign); pass resume=True "
                                  "to continue it, or choose another path")
         rows, timings = [], []
         atomic_write_text(meta_file, json.dumps(meta, sort_keys=True) + "\n")
@@ -301,7 +301,7 @@ class _DaskExecutor:
             self._client = Client(self.address, timeout=f"{DASK_CONNECT_TIMEOUT_S:g}s")
         except (OSError, TimeoutError, ValueError) as e:
             first = (str(e).strip().splitlines() or [type(e).__name__])[0]
-            raise InputError(f"--dask: cannot reach a Dask scheduler at {self.address!r}: {first}") from None
+            raise InputError(f"dask_address: cannot reach a Dask scheduler at {self.address!r}: {first}") from None
         self._futures = []
         return self
 

@@ -19,6 +19,15 @@ from __future__ import annotations
 import re
 
 DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
+# run_campaign's messages name its arguments; the command line's name its flags.
+_FLAG_WORDING = (
+    (r"^resume: ", "--resume: "),
+    (r"^out_path ", "--out "),
+    (r"^dask_address: ", "--dask: "),
+    (r"\bnum_trials (\S+ \(now )", r"--trials \1"),
+    (r"\bpass resume=True\b", "pass --resume"),
+    (r"\bthe same seed, num_trials and scenario\b", "the same --seed, --trials and --scenario"),
+)
 
 
 def add_arguments(parser):
@@ -61,6 +70,17 @@ def check_dask_address(address: str) -> str:
     return address.strip()
 
 
+def in_flag_terms(error):
+    """``error`` (an InputError of run_campaign) worded with the command line's flags
+    instead of run_campaign's argument names."""
+    from hand_drake.errors import InputError
+
+    message = str(error)
+    for pattern, flag_wording in _FLAG_WORDING:
+        message = re.sub(pattern, flag_wording, message)
+    return InputError(message)
+
+
 def summary_paths(out):
     """(summary JSON, default summary plot) beside ``out``."""
     from pathlib import Path
@@ -88,10 +108,14 @@ def run(args) -> int:
 
     from hand_drake.campaign.runner import run_campaign, timing_path
     from hand_drake.campaign.summary import plot_summary, summarize, write_summary_json
+    from hand_drake.errors import InputError
 
-    result = run_campaign(to_data(scenario), scenario.campaign, num_trials=num_trials, seed=seed, out_path=out,
-                          workers=workers, dask_address=dask_address, resume=args.resume,
-                          progress=not args.no_progress)
+    try:
+        result = run_campaign(to_data(scenario), scenario.campaign, num_trials=num_trials, seed=seed, out_path=out,
+                              workers=workers, dask_address=dask_address, resume=args.resume,
+                              progress=not args.no_progress)
+    except InputError as e:
+        raise in_flag_terms(e) from None
     summary = summarize(result.rows, trials_planned=num_trials)
     summary.update(seed=seed, scenario=scenario.name)
     write_summary_json(summary, summary_json)
