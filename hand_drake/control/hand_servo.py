@@ -19,9 +19,9 @@ one of four modes (:class:`ServoMode`):
     tendon tighter than the setpoint (beyond a small band) is eased by turning the motor
     back: a speed reference proportional to the excess, through the velocity loop. Turning
     back re-grips the clutch, so joint 1 backs off with joint 2 and the tension dips below
-    the new setpoint before the Eq. 1 law closes it back. In FORCE mode the motor is governed to
-    ``force_max_speed_rad_per_s`` so that it closes onto the object gently. For the palm
-    motor, which has no tendon sensor, FORCE is TORQUE.
+    the new setpoint before the Eq. 1 law closes it back. In FORCE mode the motor is
+    governed to ``force_max_speed_rad_per_s`` so that it closes onto the object gently. For
+    the palm motor, which has no tendon sensor, FORCE is TORQUE.
 ``TORQUE`` (3)
     setpoint: motor torque (N·m), the amplifier's current mode (resetting a clutch holds a
     known torque against the stops).
