@@ -19,11 +19,9 @@ one of four modes (:class:`ServoMode`):
     tendon tighter than the setpoint (beyond a small band) is eased by turning the motor
     back: a speed reference proportional to the excess, through the velocity loop. Turning
     back re-grips the clutch, so joint 1 backs off with joint 2 and the tension dips below
-    the new setpoint before the Eq. 1 law closes it back (measured on a peg: 1.2 → 0.6 N·m
-    dips to 0.39 N·m and ends within 2 % after 0.3 s; rising setpoints are held within
-    0.5 % after ≈ 5 ms). In FORCE mode the motor is governed to
-    ``force_max_speed_rad_per_s`` so that it closes onto the object gently. For the palm
-    motor, which has no tendon sensor, FORCE is TORQUE.
+    the new setpoint before the Eq. 1 law closes it back. In FORCE mode the motor is
+    governed to ``force_max_speed_rad_per_s`` so that it closes onto the object gently. For
+    the palm motor, which has no tendon sensor, FORCE is TORQUE.
 ``TORQUE`` (3)
     setpoint: motor torque (N·m), the amplifier's current mode (resetting a clutch holds a
     known torque against the stops).
@@ -78,8 +76,8 @@ from hand_drake.control.hand_panic import HandPanicLimits, hand_trip_cause
 from hand_drake.control.panic import NOT_TRIPPED_TIME_S, PanicCause, PanicLatch
 from hand_drake.control.trajectories import MotionLimits, OnlineTrajectory
 from hand_drake.errors import InputError, require_finite_in_range
-from hand_drake.hand.hand_model import MOTORS
 from hand_drake.params.hand_servo import HandServoParams
+from hand_drake.params.upenn_hand import MOTORS
 
 NUM_FINGERS = len(MOTORS) - 1
 

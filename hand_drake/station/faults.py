@@ -132,7 +132,7 @@ def apply_hand_faults(builder, scenario, hand_systems) -> dict:
     to the noisy reading, so that the sub-diagram exports that."""
     from pydrake.systems.primitives import MatrixGain
 
-    from hand_drake.hand.hand_model import MOTORS
+    from hand_drake.params.upenn_hand import MOTORS
 
     faults = scenario.faults
     added = {}

@@ -72,10 +72,10 @@ class TableConfig:
 
 @dataclass(frozen=True)
 class ObjectConfig:
-    """The object to grasp (catalogue in :mod:`hand_drake.objects`), resting on the table.
+    """The object to grasp (catalogue in :mod:`hand_drake.objects.catalogue`), resting on the table.
 
     ``name`` ``None`` takes the grasp mode's default object (``hand.mode``; the cylinder
-    when no mode is named either, :func:`hand_drake.objects.default_object_name`).
+    when no mode is named either, :func:`hand_drake.objects.catalogue.default_object_name`).
     ``xy_m`` is the object's centre in W; ``yaw_deg`` its rotation about W's z.
     ``mass_kg`` / ``friction`` override the catalogue values. ``present: false`` leaves the
     table empty (reach then finds nothing). ``estimate_error_m`` offsets the position the
@@ -170,7 +170,7 @@ class FaultsConfig:
     knock_duration_s: float = 0.007
 
     def __post_init__(self):
-        from hand_drake.hand.hand_model import MOTORS
+        from hand_drake.params.upenn_hand import MOTORS
 
         require_finite_in_range("faults.encoder_noise_counts", self.encoder_noise_counts, 0.0, 1000.0, unit="counts")
         require_finite_in_range("faults.motor_torque_fraction", self.motor_torque_fraction, 0.0, 1.0)
