@@ -26,9 +26,13 @@ P = UPennHandParams()
 G1, G2 = P.gear_train.joint1_ratio, P.gear_train.joint2_ratio
 PEG = Peg(radius_m=1.5 * CM, p_HoPo_H=(-0.47 * CM, 0.0, 3.97 * CM))
 SERVO_PERIOD = 1.75e-3
-# A quarter of full speed: the settled τ1 is then within 0.1 % of τ_break (at full speed
-# the pad friction relaxing after the breakaway adds up to a few per cent).
+# A quarter of full speed (joint 1 meets the peg at ≈ 3 rad/s): slow enough for the pad's
+# friction to have relaxed by the time link 2 arrives, so τ1 has settled at τ_break.
 APPROACH_SPEED = 200.0
+# How close to τ_break the settled τ1 is at that speed (the README's figure), and how far
+# joint 1 moves on from where it first touched the peg.
+SETTLED_TAU1 = 4e-4
+HELD_Q1 = 0.04 * DEG
 V, T = ServoMode.VELOCITY, ServoMode.TORQUE
 
 
@@ -76,7 +80,7 @@ def test_free_closing_keeps_the_gear_ratio_until_a_joint_limit():
     for s in samples:
         d1, d2 = s["q1"] - f.joint1_open_rad, s["q2"] - f.joint2_open_rad
         if d2 > 5 * DEG and s["q1"] < f.joint1_closed_rad - 1 * DEG and s["q2"] < f.joint2_closed_rad - 1 * DEG:
-            assert d1 / d2 == pytest.approx(G2 / G1, rel=0.01)
+            assert d1 / d2 == pytest.approx(G2 / G1, rel=3e-4)  # the README's 0.022 %
             checked += 1
     assert checked > 50
     assert max(max(s["q1"] for s in samples) - f.joint1_closed_rad,
@@ -95,14 +99,22 @@ def test_peg_breakaway_holds_tau_break_and_joint_2_closes_on_to_contact():
     first = next(i for i, s in enumerate(samples) if s["link1_contact"])
     breakaway = next(i for i, s in enumerate(samples) if s["clutch"] == SLIPPING)
     assert breakaway - first <= 2, "joint 1 breaks away as it meets the peg"
-    # Between the breakaway settling (≤ 70 ms) and link 2 reaching the peg: joint 1 stands
-    # within 1° of where it first touched, and the peg's force on link 1 balances τ_break
-    # (its moment arm taken from the contact point and force: |f| · lever = |moment|).
-    settled = [s for s in samples[breakaway:] if s["t"] > samples[breakaway]["t"] + 0.08 and not s["link2_contact"]]
+    tau_break = bench.output("hand.break_torque")[0]
+    # From the end of the breakaway settling until link 2 reaches the peg, joint 1 stands
+    # where it first touched and the clutch slips, τ1 held at τ_break: within 1 % while the
+    # pad's friction relaxes, and within SETTLED_TAU1 over the last 0.1 s before link 2
+    # arrives.
+    stay = [s for s in samples[breakaway:] if not s["link2_contact"]]
+    settled = [s for s in stay if s["t"] > samples[breakaway]["t"] + 0.08]
     assert len(settled) > 50
     for s in settled:
-        assert abs(s["q1"] - samples[first]["q1"]) < 1 * DEG
+        assert abs(s["q1"] - samples[first]["q1"]) < HELD_Q1
         assert s["clutch"] == SLIPPING
+        assert s["tau"][0] == pytest.approx(tau_break, rel=0.01)
+    last = [s for s in stay if s["t"] > stay[-1]["t"] - 0.1]
+    assert len(last) > 50
+    for s in last:
+        assert s["tau"][0] == pytest.approx(tau_break, rel=SETTLED_TAU1)
     assert samples[-1]["link2_contact"], "joint 2 closed on until link 2 met the peg"
     assert samples[-1]["q2"] - samples[breakaway]["q2"] > 30 * DEG
 
@@ -122,7 +134,7 @@ def test_contact_force_on_link_1_is_tau_break_over_its_lever_arm():
     assert 0.02 < lever < 0.06, "the contact is on link 1, 2–6 cm from joint 1"
     # Statics of link 1 + 2 about joint 1: τ_break + gravity + contact moment = 0.
     expected = (tau_break + bench.gravity_torque("hand_thumb_joint_1")) / lever
-    assert np.linalg.norm(force) == pytest.approx(expected, rel=0.05)
+    assert np.linalg.norm(force) == pytest.approx(expected, rel=0.01)
     assert moment < 0, "the peg pushes the finger open"
 
 
@@ -130,7 +142,10 @@ def test_tendon_torque_follows_eq_1_after_breakaway():
     """Eq. 1 (ideal worms): after breakaway τ1 = τ_break and τ2 = G2 (τ_motor − τ_break/G1).
     The thumb starts just short of the peg with clutch memory (its joint 2 is at 78°, as if
     it had already slipped), creeps on to both contacts and is then squeezed with rising
-    motor torque (the worm is non-backdrivable, so the torque only rises)."""
+    motor torque (the worm is non-backdrivable, so the torque only rises). Joint 1's worm
+    torque is then τ_break plus what link 2's contact adds about joint 1, which the
+    non-backdrivable worm holds without the clutch: with gravity it balances the contacts'
+    moment about joint 1."""
     bench = thumb_bench(peg=PEG, worm_efficiency=1.0)
     bench.set_finger("thumb", 19.5 * DEG, 78.0 * DEG)
     tau_break = bench.output("hand.break_torque")[0]
@@ -141,8 +156,11 @@ def test_tendon_torque_follows_eq_1_after_breakaway():
         samples = run(bench, 0.06)
         expected = G2 * (motor_torque - tau_break / G1)
         assert samples[-1]["clutch"] == SLIPPING
-        assert samples[-1]["tendon"] == pytest.approx(expected, rel=0.02)
-        assert samples[-1]["tau"][0] >= tau_break * 0.98  # joint 1 held at (or, loaded by link 2, above) τ_break
+        assert samples[-1]["tendon"] == pytest.approx(expected, rel=0.007)  # the README's 0.6 %
+        tau1 = samples[-1]["tau"][0]
+        assert tau1 > tau_break
+        contacts = bench.contact_moment("hand_thumb", "hand_thumb_joint_1")
+        assert tau1 == pytest.approx(-(contacts + bench.gravity_torque("hand_thumb_joint_1")), rel=0.005)
 
 
 def test_before_breakaway_the_motor_torque_splits_as_tau1_over_g1_plus_tau2_over_g2():
@@ -156,7 +174,13 @@ def test_before_breakaway_the_motor_torque_splits_as_tau1_over_g1_plus_tau2_over
     samples = run(bench, 0.15)
     tau1, tau2 = samples[-1]["tau"]
     assert samples[-1]["clutch"] == ENGAGED and samples[-1]["link1_contact"]
-    assert tau1 / G1 + tau2 / G2 == pytest.approx(motor_torque, rel=0.02)
+    assert not samples[-1]["link2_contact"]
+    # Eq. 1 balances the motor against the torques it works against. Link 2 is free, and
+    # its weight pulls it closed: the non-backdrivable worm holds that by itself (τ2 is
+    # the gravity torque), so the whole motor torque reaches joint 1.
+    assert tau2 == pytest.approx(-bench.gravity_torque("hand_thumb_joint_2"), rel=0.01)
+    assert tau2 < 0.0
+    assert tau1 / G1 + max(0.0, tau2) / G2 == pytest.approx(motor_torque, rel=1e-4)
 
 
 def test_closed_unpowered_finger_holds_loads_below_the_static_limit():
@@ -196,7 +220,8 @@ def test_removing_the_peg_recouples_joint_1_and_it_closes_further():
 def test_reset_on_the_open_stops_sets_tau_break_to_k_times_the_reset_torque(reset_torque):
     """Close onto the peg (breakaway: the clutch has memory), then open with τ_reset: the
     finger opens, joint 1 reaches its open stop first, the pinion screws home, and holding
-    both joints on their stops sets τ_break = k · τ_reset (App. B, to 0.5 %)."""
+    both joints on their stops sets τ_break = k · τ_reset (App. B); closing on the peg
+    again, the clutch then lets go at that torque."""
     bench = thumb_bench(peg=PEG)
     bench.set_finger("thumb", 15 * DEG)
     command_thumb(bench, V, 400.0)
@@ -212,7 +237,17 @@ def test_reset_on_the_open_stops_sets_tau_break_to_k_times_the_reset_torque(rese
     assert q1 == pytest.approx(P.finger.joint1_open_rad, abs=0.5 * DEG)
     assert q2 == pytest.approx(P.finger.joint2_open_rad, abs=0.5 * DEG)
     assert bench.drive_output("thumb", "slip_memory")[0] == 0.0
-    assert bench.output("hand.break_torque")[0] == pytest.approx(P.breakaway.calibration_k * reset_torque, rel=0.005)
+    tau_break = P.breakaway.calibration_k * reset_torque
+    assert bench.output("hand.break_torque")[0] == pytest.approx(tau_break, rel=1e-12)
+    command_thumb(bench, V, APPROACH_SPEED)
+    samples = run(bench, 0.8, until=lambda s: s["link2_contact"])
+    first = next(i for i, s in enumerate(samples) if s["link1_contact"])
+    breakaway = next(i for i, s in enumerate(samples) if s["clutch"] == SLIPPING)
+    assert breakaway - first <= 2, "joint 1 breaks away as it meets the peg"
+    stay = [s for s in samples[breakaway:] if not s["link2_contact"]]
+    assert len(stay) > 100
+    for s in stay[-50:]:
+        assert s["tau"][0] == pytest.approx(tau_break, rel=0.015)
 
 
 def test_encoders_count_the_motor_that_moves_and_only_it():

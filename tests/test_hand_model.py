@@ -42,10 +42,27 @@ def test_checked_in_model_is_a_fresh_generation():
 
 
 def test_generation_follows_the_params():
+    """A longer link 1 in the params puts every finger's joint-2 axis that much further
+    from its joint-1 axis in the parsed model."""
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from hand_drake.parsing import configure_parser
+
     params = UPennHandParams()
-    longer = replace(params, finger=replace(params.finger, link1_length_m=7.0 * CM))
-    assert generate_sdf(longer) != generate_sdf(params)
-    assert "0.07" in generate_sdf(longer)
+    for link1 in (params.finger.link1_length_m, 7.0 * CM):
+        plant = MultibodyPlant(0.875e-3)
+        sdf = generate_sdf(replace(params, finger=replace(params.finger, link1_length_m=link1)))
+        (instance,) = configure_parser(Parser(plant)).AddModelsFromString(sdf, "sdf")
+        plant.Finalize()
+        context = plant.CreateDefaultContext()
+        for finger in FINGERS:
+            joint1 = plant.GetJointByName(f"hand_{finger}_joint_1", instance)
+            joint2 = plant.GetJointByName(f"hand_{finger}_joint_2", instance)
+            X = plant.CalcRelativeTransform(context, joint1.frame_on_child(), joint2.frame_on_parent())
+            axis = joint1.revolute_axis()
+            offset = X.translation() - np.dot(X.translation(), axis) * axis  # across the parallel axes
+            assert np.linalg.norm(offset) == pytest.approx(link1, abs=1e-12)
 
 
 def test_model_parses_strictly_and_names_no_remote_package(finalized):

@@ -26,9 +26,9 @@ def test_palm_moves_both_fingers_together_between_grasp_modes():
     for _ in range(40):
         advance_by(bench, 0.01)
         psi_a, psi_b = bench.palm_angles()
-        assert psi_a == pytest.approx(psi_b, abs=0.05 * DEG), "the coupler keeps the movable fingers together"
-    assert bench.palm_angles()[0] == pytest.approx(target, abs=0.5 * DEG)
-    assert bench.output("hand.joint_position_measured")[6] == pytest.approx(target, abs=0.5 * DEG)
+        assert psi_a == pytest.approx(psi_b, abs=1e-3 * DEG), "the coupler keeps the movable fingers together"
+    assert bench.palm_angles()[0] == pytest.approx(target, abs=0.05 * DEG)
+    assert bench.output("hand.joint_position_measured")[6] == pytest.approx(target, abs=0.05 * DEG)
 
 
 def test_unpowered_palm_holds_an_external_torque():
@@ -41,7 +41,9 @@ def test_unpowered_palm_holds_an_external_torque():
     advance_by(bench, 0.08)
     assert abs(bench.palm_angles()[0] - psi_before) < 0.5 * DEG
     assert bench.output("hand.encoder_counts")[3] == counts_before
-    assert bench.output("hand.joint_torque")[6] == pytest.approx(0.9 * P.palm_drive.static_limit_Nm, rel=0.02)
+    # At rest (the palm DOF bears no gravity), the worm's reaction is the applied torque.
+    assert bench.gravity_torque("hand_palm_joint_a") == pytest.approx(0.0, abs=1e-12)
+    assert bench.output("hand.joint_torque")[6] == pytest.approx(0.9 * P.palm_drive.static_limit_Nm, rel=1e-4)
 
 
 def test_pinch_squeezes_the_movable_fingers_side_faces_together():
