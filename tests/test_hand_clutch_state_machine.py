@@ -64,12 +64,13 @@ class ToyFinger:
 
 def run(c, s, finger, torque, steps):
     """``steps`` updates at motor torque ``torque`` (N·m, or a function of the step index);
-    returns the final state and the per-step (joint state, new drive state) history."""
+    returns the final state and the per-step history of (joint state, new drive state,
+    (τ1, τ2) over the step)."""
     history = []
     for n in range(steps):
         joints = finger.step(s)
-        s = step_clutch_drive(c, s, *joints, torque(n) if callable(torque) else torque)
-        history.append((joints, s))
+        s, tau1, tau2 = step_clutch_drive(c, s, *joints, torque(n) if callable(torque) else torque)
+        history.append((joints, s, (tau1, tau2)))
     return s, history
 
 
@@ -96,8 +97,8 @@ def close_on_peg(c, steps=400, torque=0.02):
 def test_free_closing_turns_the_joints_at_the_gear_ratios():
     c = constants()
     s, history = run(c, open_finger(c), ToyFinger(c, c.q1_open, c.q2_open), 0.02, 200)
-    assert all(state.mode == ENGAGED for _, state in history)
-    (q1, q2, _, _), _ = history[-1]
+    assert all(state.mode == ENGAGED for _, state, _ in history)
+    (q1, q2, _, _), _, _ = history[-1]
     assert q2 - c.q2_open > 20 * DEG
     # Free closing: Δq1 = θ/G1, Δq2 = θ/G2 (to the lock's lag, under 0.1 %).
     assert (q1 - c.q1_open) / (q2 - c.q2_open) == pytest.approx(c.g2 / c.g1, rel=1e-3)
@@ -109,31 +110,31 @@ def test_free_closing_turns_the_joints_at_the_gear_ratios():
 def test_breakaway_happens_on_the_first_update_tau1_exceeds_tau_break():
     c = constants()
     _, _, history = close_on_peg(c)
-    modes = [state.mode for _, state in history]
+    modes = [state.mode for _, state, _ in history]
     first = modes.index(SLIPPING)
     assert all(m == ENGAGED for m in modes[:first])
-    assert all(state.tau1 <= TAU_BREAK for _, state in history[:first])
-    assert history[first][1].tau1 > TAU_BREAK
+    assert all(tau1 <= TAU_BREAK for _, _, (tau1, _) in history[:first])
+    assert history[first][2][0] > TAU_BREAK
 
 
 def test_after_breakaway_tau1_settles_at_tau_break_and_joint_2_closes_on():
     c = constants()
     s, _, history = close_on_peg(c)
-    first = next(n for n, (_, state) in enumerate(history) if state.mode == SLIPPING)
-    q1_contact = next(q[0] for q, _ in history if q[0] > 0.0)
+    first = next(n for n, (_, state, _) in enumerate(history) if state.mode == SLIPPING)
+    q1_contact = next(q[0] for q, _, _ in history if q[0] > 0.0)
     # The settling ends within its budget of updates, with τ1 inside its own tolerance.
-    end = next(n for n, (_, state) in enumerate(history) if n > first and state.settle_left == 0.0)
+    end = next(n for n, (_, state, _) in enumerate(history) if n > first and state.settle_left == 0.0)
     assert end - first <= c.settle_updates
     after = history[end:]
-    assert all(state.mode == SLIPPING for _, state in after)
-    for _, state in after:
-        assert state.tau1 == pytest.approx(TAU_BREAK, rel=SETTLED)
+    assert all(state.mode == SLIPPING for _, state, _ in after)
+    for _, _, (tau1, _) in after:
+        assert tau1 == pytest.approx(TAU_BREAK, rel=SETTLED)
     # Joint 1 stands on the pad (at most its τ_break / k deflection past first contact)
     # while joint 2 goes on closing and the clutch's memory grows.
-    for (q1, _, _, _), _ in after:
+    for (q1, _, _, _), _, _ in after:
         assert q1_contact - 1e-9 <= q1 <= TAU_BREAK * (1 + SETTLED) / PAD_STIFFNESS
-    (_, q2_end, _, _), _ = history[-1]
-    (_, q2_settled, _, _), _ = history[end]
+    (_, q2_end, _, _), _, _ = history[-1]
+    (_, q2_settled, _, _), _, _ = history[end]
     assert q2_end - q2_settled > 10 * DEG
     assert s.slip > after[0][1].slip > 0.0
     assert s.slip == pytest.approx(s.theta / c.g1 - (s.w1 - c.q1_open), rel=1e-12)
@@ -144,10 +145,10 @@ def test_the_settling_never_backs_the_wheel_behind_the_joint():
     wheel never goes behind where the joint met the object (no load back-drives it)."""
     c = constants()
     _, _, history = close_on_peg(c, steps=250, torque=P.motor.peak_torque_Nm)
-    first = next(n for n, (_, state) in enumerate(history) if state.mode == SLIPPING)
-    q1_free = max(q[0] for q, _ in history[:first] if q[0] <= 0.0)
-    assert all(state.w1 >= q1_free for _, state in history[first:])
-    assert history[-1][1].tau1 == pytest.approx(TAU_BREAK, rel=SETTLED)
+    first = next(n for n, (_, state, _) in enumerate(history) if state.mode == SLIPPING)
+    q1_free = max(q[0] for q, _, _ in history[:first] if q[0] <= 0.0)
+    assert all(state.w1 >= q1_free for _, state, _ in history[first:])
+    assert history[-1][2][0] == pytest.approx(TAU_BREAK, rel=SETTLED)
 
 
 @pytest.mark.parametrize("eta", [1.0, 0.65])
@@ -160,25 +161,27 @@ def test_eq_1_before_and_after_breakaway(eta):
     s = at_rest(c, q1, q2)
     finger = ToyFinger(c, q1, q2, object1=q1, object2=q2)
     low = 0.6 * TAU_BREAK / c.g1 / eta  # too little to break away
-    s, _ = run(c, s, finger, lambda n: low * min(1.0, n / 200), 400)
+    s, history = run(c, s, finger, lambda n: low * min(1.0, n / 200), 400)
+    tau1, tau2 = history[-1][2]
     assert s.mode == ENGAGED
-    assert s.tau1 / c.g1 + s.tau2 / c.g2 == pytest.approx(eta * low, rel=0.01)
+    assert tau1 / c.g1 + tau2 / c.g2 == pytest.approx(eta * low, rel=0.01)
     high = 2.0 * TAU_BREAK / c.g1 / eta
-    s, _ = run(c, s, finger, lambda n: low + (high - low) * min(1.0, n / 400), 600)
+    s, history = run(c, s, finger, lambda n: low + (high - low) * min(1.0, n / 400), 600)
+    tau1, tau2 = history[-1][2]
     assert s.mode == SLIPPING
-    assert s.tau1 == pytest.approx(TAU_BREAK, rel=0.01)
-    assert s.tau2 == pytest.approx(c.g2 * (eta * high - TAU_BREAK / c.g1), rel=0.01)
+    assert tau1 == pytest.approx(TAU_BREAK, rel=0.01)
+    assert tau2 == pytest.approx(c.g2 * (eta * high - TAU_BREAK / c.g1), rel=0.01)
 
 
 def test_a_load_on_a_stopped_unpowered_finger_never_turns_the_wheels():
     c = constants(0.65)
     s = at_rest(c, -0.4, 0.4)
     for q1, q2, v1, v2 in ((-0.41, 0.39, -1.0, -1.0), (-0.39, 0.41, 1.0, 1.0)):
-        new = step_clutch_drive(c, s, q1, q2, v1, v2, 0.0)
+        new, tau1, _ = step_clutch_drive(c, s, q1, q2, v1, v2, 0.0)
         assert (new.w1, new.w2, new.theta, new.omega) == (s.w1, s.w2, s.theta, 0.0)
         assert new.mode == ENGAGED
         # The worm holds the load: the lock's torque opposes the deflection.
-        assert math.copysign(1.0, new.tau1) == math.copysign(1.0, s.w1 - q1)
+        assert math.copysign(1.0, tau1) == math.copysign(1.0, s.w1 - q1)
 
 
 def test_removing_the_object_recouples_joint_1_and_it_closes_on_with_its_memory():
@@ -188,9 +191,9 @@ def test_removing_the_object_recouples_joint_1_and_it_closes_on_with_its_memory(
     slip, q1_held = s.slip, finger.q[0]
     finger.objects[0] = None  # the object shifts away
     s, history = run(c, s, finger, 0.02, 60)
-    recoupled = next(n for n, (_, state) in enumerate(history) if state.mode == ENGAGED)
-    assert history[recoupled][1].tau1 < c.recouple_fraction * TAU_BREAK
-    assert all(state.mode == ENGAGED for _, state in history[recoupled:])
+    recoupled = next(n for n, (_, state, _) in enumerate(history) if state.mode == ENGAGED)
+    assert history[recoupled][2][0] < c.recouple_fraction * TAU_BREAK
+    assert all(state.mode == ENGAGED for _, state, _ in history[recoupled:])
     assert finger.q[0] - q1_held > 5 * DEG
     # Until it has caught up with the motor the joint slips on (the memory grows); re-coupled,
     # the wheel turns with the motor again and the memory no longer changes.
@@ -207,14 +210,14 @@ def test_opening_rewinds_the_memory_on_the_open_stop_then_reset_sets_k_tau_reset
     assert s.slip > 10 * DEG and s.mode == SLIPPING and s.omega > 0.0
     reset_torque = 0.025
     s, history = run(c, s, finger, -reset_torque, 1500)
-    modes = [state.mode for _, state in history]
-    reverses = next(n for n, (_, state) in enumerate(history) if state.omega < 0.0)
+    modes = [state.mode for _, state, _ in history]
+    reverses = next(n for n, (_, state, _) in enumerate(history) if state.omega < 0.0)
     assert all(m == SLIPPING for m in modes[:reverses])
     assert modes[reverses] == ENGAGED, "the motor reverses: the clutch grips"
     rewinding = [n for n, m in enumerate(modes) if m == REWINDING]
     assert rewinding, "the pinion screws home"
     for n in rewinding:
-        (q1, _, _, _), state = history[n]
+        (q1, _, _, _), _, _ = history[n]
         assert q1 == pytest.approx(c.q1_open, abs=c.open_stop_tolerance), "on joint 1's open stop"
     slips = [history[n][1].slip for n in rewinding]
     assert all(b <= a for a, b in zip(slips, slips[1:])), "the memory only shrinks"
@@ -224,8 +227,8 @@ def test_opening_rewinds_the_memory_on_the_open_stop_then_reset_sets_k_tau_reset
     assert finger.q[1] == pytest.approx(c.q2_open, abs=c.open_stop_tolerance)
     # The amplifier delivers the commanded torque (below the peak): τ_break = k · τ_reset.
     assert s.tau_break == pytest.approx(c.calibration_k * reset_torque, rel=1e-9)
-    changed = next(n for n, (_, state) in enumerate(history) if state.tau_break != TAU_BREAK)
-    held = sum(1 for _, state in history[:changed] if state.reset_dwell > 0.0)
+    changed = next(n for n, (_, state, _) in enumerate(history) if state.tau_break != TAU_BREAK)
+    held = sum(1 for _, state, _ in history[:changed] if state.reset_dwell > 0.0)
     assert held * H == pytest.approx(c.reset_dwell, abs=1.01 * H), "after the dwell, not before"
 
 
@@ -244,4 +247,4 @@ def test_closing_from_rest_does_not_rewind_or_reset():
     memory): the state machine stays engaged with τ_break untouched."""
     c = constants(0.65, replace(P, breakaway=replace(P.breakaway, reset_dwell_s=5 * H)))
     s, history = run(c, open_finger(c), ToyFinger(c, c.q1_open, c.q2_open), 0.01, 50)
-    assert all(state.mode == ENGAGED and state.tau_break == TAU_BREAK for _, state in history)
+    assert all(state.mode == ENGAGED and state.tau_break == TAU_BREAK for _, state, _ in history)

@@ -18,7 +18,7 @@ def constants():
 
 
 def resting(c, psi):
-    return palm_state_at_rest(c, PalmDriveState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), psi)
+    return palm_state_at_rest(c, PalmDriveState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), psi)
 
 
 def follow(c, s, torque, steps):
@@ -27,7 +27,7 @@ def follow(c, s, torque, steps):
     for _ in range(steps):
         psi_dot = s.wheel_dot
         psi = s.wheel
-        s = step_palm_drive(c, s, psi, psi_dot, torque)
+        s, _ = step_palm_drive(c, s, psi, psi_dot, torque)
     return s
 
 
@@ -43,16 +43,16 @@ def test_a_load_on_the_unpowered_palm_never_turns_the_motor():
     c = constants()
     s = resting(c, 60 * DEG)
     for deflection in (-0.2 * DEG, 0.2 * DEG):
-        new = step_palm_drive(c, s, s.wheel + deflection, 0.0, 0.0)
+        new, tau = step_palm_drive(c, s, s.wheel + deflection, 0.0, 0.0)
         assert (new.wheel, new.theta, new.omega) == (s.wheel, s.theta, 0.0)
-        assert new.tau == pytest.approx(-c.kp * deflection, rel=1e-12), "the lock holds the load"
+        assert tau == pytest.approx(-c.kp * deflection, rel=1e-12), "the lock holds the load"
 
 
 def test_the_motor_stalls_on_a_stop_with_the_lock_holding_its_torque():
     c = constants()
     s = resting(c, c.psi_max)
     for _ in range(400):  # the stop is rigid: the palm stays on it
-        s = step_palm_drive(c, s, c.psi_max, 0.0, P.motor.peak_torque_Nm)
+        s, _ = step_palm_drive(c, s, c.psi_max, 0.0, P.motor.peak_torque_Nm)
     # Stalled, the lock's torque balances at least the motor's through the worm,
     # Kp (w − ψ) ≥ τ G η, and a little more: what the rotor's last steps pressed in, which
     # the non-backdrivable worm keeps.

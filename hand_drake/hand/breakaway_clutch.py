@@ -19,7 +19,7 @@ The physics of one update (the motor, the worms, the clutch's states, locating t
 breakaway, the reset on the open stops) is the pure function
 :func:`~hand_drake.hand.clutch_state_machine.step_clutch_drive` over a
 :class:`~hand_drake.hand.clutch_state_machine.ClutchState`; this system only reads that
-state and the inputs from its Context and writes the new state back.
+state and the inputs from its Context and writes the new state and worm torques back.
 
 Ports
 =====
@@ -108,14 +108,15 @@ class BreakawayFingerDrive(LeafSystem):
         self._iq1, self._iq2 = model.position_index(joint1), model.position_index(joint2)
         self._iv1, self._iv2 = model.velocity_index(joint1), model.velocity_index(joint2)
 
-        # One discrete-state group per output port, and one for the rest of ClutchState
-        # (its fields from q1_prev on), in ClutchState's field order.
+        # One discrete-state group per output port (ClutchState's fields in order, and the
+        # worm torques a step returns), and one for the rest of ClutchState (its fields from
+        # q1_prev on).
         initial = clutch_state_at_rest(self._q1_open, self._q2_open, 0.0, 0.0, tau_break)
         self._torque_in = self.DeclareVectorInputPort("torque_commanded", 1)
         self._state_in = self.DeclareVectorInputPort("hand_state", model.num_states)
         self._desired = self.DeclareDiscreteState(BasicVector(initial[0:4]))
         self._motor_state = self.DeclareDiscreteState(BasicVector(initial[4:6]))
-        self._joint_torque = self.DeclareDiscreteState(BasicVector(initial[6:8]))
+        self._joint_torque = self.DeclareDiscreteState(2)
         self._clutch_state = self.DeclareDiscreteState(BasicVector([float(initial.mode)]))
         self._break_torque = self.DeclareDiscreteState(BasicVector([initial.tau_break]))
         self._slip = self.DeclareDiscreteState(BasicVector([initial.slip]))
@@ -148,17 +149,16 @@ class BreakawayFingerDrive(LeafSystem):
             raise InputError(f"joint angles ({q1:g}, {q2:g}) rad are not reachable: joint 1 may be at most "
                              f"{self._q1_open + theta / self._g1:g} rad at joint 2 = {q2:g} rad")
         slip = max(0.0, slip)
-        current = self.clutch_state(context)
-        # τ_break and the last step's worm torques stay as they are.
-        self._write(context.get_mutable_discrete_state(), clutch_state_at_rest(
-            q1, q2, theta, slip, current.tau_break, current.tau1, current.tau2), None)
+        # τ_break, and the last step's worm torques, stay as they are.
+        tau_break = self.drive_state(context).tau_break
+        self._write(context.get_mutable_discrete_state(), clutch_state_at_rest(q1, q2, theta, slip, tau_break), None)
 
-    def clutch_state(self, context) -> ClutchState:
+    def drive_state(self, context) -> ClutchState:
         """The drive's :class:`ClutchState` in this system's ``context``."""
         state = context.get_discrete_state()
         return ClutchState(
             *state.get_value(self._desired).tolist(), *state.get_value(self._motor_state).tolist(),
-            *state.get_value(self._joint_torque).tolist(), int(state.get_value(self._clutch_state)[0]),
+            int(state.get_value(self._clutch_state)[0]),
             float(state.get_value(self._break_torque)[0]), float(state.get_value(self._slip)[0]),
             *state.get_value(self._memo).tolist())
 
@@ -167,9 +167,10 @@ class BreakawayFingerDrive(LeafSystem):
         # Plain Python floats throughout: numpy scalars would cost several times as much
         # (this runs every plant step for each finger).
         x = self._state_in.Eval(context).tolist()
-        before = self.clutch_state(context)
-        after = step_clutch_drive(self._constants, before, x[self._iq1], x[self._iq2], x[self._iv1], x[self._iv2],
-                                  float(self._torque_in.Eval(context)[0]))
+        before = self.drive_state(context)
+        after, tau1, tau2 = step_clutch_drive(self._constants, before, x[self._iq1], x[self._iq2], x[self._iv1],
+                                              x[self._iv2], float(self._torque_in.Eval(context)[0]))
+        discrete_state.set_value(self._joint_torque, [tau1, tau2])
         self._write(discrete_state, after, before)
 
     def _write(self, discrete_state, new: ClutchState, old: ClutchState | None):
@@ -177,7 +178,6 @@ class BreakawayFingerDrive(LeafSystem):
         (``old``), so the rarely changing groups are written only when they change."""
         discrete_state.set_value(self._desired, new[0:4])
         discrete_state.set_value(self._motor_state, new[4:6])
-        discrete_state.set_value(self._joint_torque, new[6:8])
         if old is None or new.mode != old.mode:
             discrete_state.set_value(self._clutch_state, [float(new.mode)])
         if old is None or new.tau_break != old.tau_break:

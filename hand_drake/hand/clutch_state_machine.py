@@ -2,9 +2,10 @@
 
 Ulrich 1988, ch. 4 ("A Two-Jointed Compliantly Coupled Finger", "Function", Eq. 1, Fig. 13)
 and App. B (Fig. 26). :func:`step_clutch_drive` advances a :class:`ClutchState` by one
-update period from the joint state the plant reached and the motor torque command; the
-Drake system (:class:`~hand_drake.hand.breakaway_clutch.BreakawayFingerDrive`) only moves
-those values in and out of its Context. Plain Python floats throughout (this runs every
+update period from the joint state the plant reached and the motor torque command, and
+returns the worm torques of the last plant step; the Drake system
+(:class:`~hand_drake.hand.breakaway_clutch.BreakawayFingerDrive`) only moves those values in
+and out of its Context. Plain Python floats throughout (this runs every
 plant step for each finger, and numpy scalars would cost several times as much).
 
 Frames and signs: joint angles q1, q2 (rad) and their rates are the finger's joint
@@ -99,7 +100,8 @@ class ClutchState(NamedTuple):
     a tuple is the cheapest named record Python has. The field order is the order of the
     drive system's discrete-state groups (``breakaway_clutch``), so slices of it are the
     groups. Counts (``settle_left``, ``settled_run``) are floats because they live in the
-    Context's float vectors.
+    Context's float vectors. The worm torques are outputs of a step, not memory: see
+    :func:`step_clutch_drive`.
     """
 
     # desired_state group: the wheel command to the plant's PD lock.
@@ -110,9 +112,6 @@ class ClutchState(NamedTuple):
     # motor_state group.
     theta: float  #: motor angle, motor rad (0 = open with no memory).
     omega: float  #: motor speed over the next step, motor rad/s.
-    # joint_torque group: outputs of the last step (not read by the next one).
-    tau1: float  #: joint-1 worm torque over the last plant step, N·m.
-    tau2: float  #: joint-2 worm torque (tendon-tension torque about joint 2), N·m.
     mode: int  #: ENGAGED, SLIPPING or REWINDING.
     tau_break: float  #: breakaway torque, joint-1 N·m.
     slip: float  #: clutch memory s, joint-1 rad (≥ 0).
@@ -131,12 +130,10 @@ class ClutchState(NamedTuple):
     settled_run: float  #: settled updates in a row during the settling.
 
 
-def clutch_state_at_rest(q1: float, q2: float, theta: float, slip: float, tau_break: float,
-                         tau1: float = 0.0, tau2: float = 0.0) -> ClutchState:
+def clutch_state_at_rest(q1: float, q2: float, theta: float, slip: float, tau_break: float) -> ClutchState:
     """The drive at rest, engaged, with its wheels at joint angles (q1, q2) rad, the motor at
-    ``theta`` (motor rad), memory ``slip`` (joint-1 rad) and τ_break (N·m); ``tau1``,
-    ``tau2`` (N·m) are the last step's worm torques to report until the next update."""
-    return ClutchState(q1, q2, 0.0, 0.0, theta, 0.0, tau1, tau2, ENGAGED, tau_break, slip,
+    ``theta`` (motor rad), memory ``slip`` (joint-1 rad) and τ_break (N·m)."""
+    return ClutchState(q1, q2, 0.0, 0.0, theta, 0.0, ENGAGED, tau_break, slip,
                        q1, q1, 0.0, 0.0, 0.0, 0.0, 0.0, q1, 0.0, q1, 0.0, 0.0)
 
 
@@ -194,7 +191,7 @@ class ClutchDriveConstants:
 
 
 def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: float, v1: float, v2: float,
-                      torque_command: float) -> ClutchState:
+                      torque_command: float) -> tuple[ClutchState, float, float]:
     """The drive's state after one update (module docstring).
 
     Args:
@@ -205,9 +202,10 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
         torque_command: motor torque command, N·m (clipped to the motor's peak; NaN → 0).
 
     Returns:
-        The new state: the wheel command for the next plant step, the motor, the worm
-        torques (``tau1``, ``tau2``) the PD lock applied over the last step, the clutch
-        mode, τ_break, the memory s and the drive's bookkeeping.
+        ``(state, tau1, tau2)``: the new state (the wheel command for the next plant step,
+        the motor, the clutch mode, τ_break, the memory s and the drive's bookkeeping) and
+        the joint-1 and joint-2 worm torques (N·m, positive closing) the PD lock applied
+        over the last plant step; τ2 is the tendon-tension torque about joint 2 (App. C).
     """
     w1, w2, wd1, wd2 = s.w1, s.w2, s.w1_dot, s.w2_dot
     theta, omega = s.theta, s.omega
@@ -329,9 +327,9 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
     else:
         dwell = torque_time = 0.0
 
-    return ClutchState(w1, w2, wd1, wd2, theta, omega_new, tau1, tau2, mode, tau_break, slip,
-                       q1, q1_before, v1, v2, dwell, torque_time, settle, floor1, tau1_iter, w1_iter, load,
-                       settled_run)
+    return (ClutchState(w1, w2, wd1, wd2, theta, omega_new, mode, tau_break, slip, q1, q1_before, v1, v2,
+                        dwell, torque_time, settle, floor1, tau1_iter, w1_iter, load, settled_run),
+            tau1, tau2)
 
 
 def _resisting_load(c, mode, omega, inertia, a1, a2, tau1, tau2, tau_break, rewind) -> float:

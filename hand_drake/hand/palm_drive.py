@@ -12,7 +12,7 @@ wheel rigid to the motor, ψ_wheel = ψ_min + θ/G_palm, and no clutch.
 The physics of one update is the pure function
 :func:`~hand_drake.hand.palm_drive_step.step_palm_drive` over a
 :class:`~hand_drake.hand.palm_drive_step.PalmDriveState`; this system only reads that state
-and the inputs from its Context and writes the new state back.
+and the inputs from its Context and writes the new state and worm torque back.
 
 Ports
 =====
@@ -72,8 +72,8 @@ class PalmDrive(LeafSystem):
         self._iq = model.position_index(PALM_JOINTS[0])
         self._iv = model.velocity_index(PALM_JOINTS[0])
 
-        # One discrete-state group per output port and one for the drive's memory, in
-        # PalmDriveState's field order.
+        # One discrete-state group per output port (PalmDriveState's fields in order, and
+        # the worm torque a step returns) and one for the drive's memory.
         self._torque_in = self.DeclareVectorInputPort("torque_commanded", 1)
         self._state_in = self.DeclareVectorInputPort("hand_state", model.num_states)
         self._desired = self.DeclareDiscreteState(BasicVector([self._psi_min, 0.0]))
@@ -95,16 +95,17 @@ class PalmDrive(LeafSystem):
         """The drive's :class:`PalmDriveState` in this system's ``context``."""
         state = context.get_discrete_state()
         return PalmDriveState(*state.get_value(self._desired).tolist(), *state.get_value(self._motor_state).tolist(),
-                              float(state.get_value(self._joint_torque)[0]), *state.get_value(self._memo).tolist())
+                              *state.get_value(self._memo).tolist())
 
     def _update(self, context, discrete_state):
         # Plain Python floats (this runs every plant step).
         x = self._state_in.Eval(context).tolist()
-        self._write(discrete_state, step_palm_drive(self._constants, self.palm_state(context), x[self._iq],
-                                                    x[self._iv], float(self._torque_in.Eval(context)[0])))
+        new, tau = step_palm_drive(self._constants, self.palm_state(context), x[self._iq], x[self._iv],
+                                   float(self._torque_in.Eval(context)[0]))
+        discrete_state.set_value(self._joint_torque, [tau])
+        self._write(discrete_state, new)
 
     def _write(self, discrete_state, new: PalmDriveState):
         discrete_state.set_value(self._desired, new[0:2])
         discrete_state.set_value(self._motor_state, new[2:4])
-        discrete_state.set_value(self._joint_torque, [new.tau])
-        discrete_state.set_value(self._memo, new[5:7])
+        discrete_state.set_value(self._memo, new[4:6])

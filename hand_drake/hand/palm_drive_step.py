@@ -3,9 +3,10 @@
 One motor turns both movable fingers about their lobe axes through a non-backdrivable worm
 (the joint-1 parts, App. A) whose single wheel is rigid to the motor:
 ψ_wheel = ψ_min + θ/G_palm. :func:`step_palm_drive` advances a :class:`PalmDriveState` by
-one update period from the palm joint state the plant reached and the motor torque command;
-the Drake system (:class:`~hand_drake.hand.palm_drive.PalmDrive`) only moves those values in
-and out of its Context. Plain Python floats (this runs every plant step).
+one update period from the palm joint state the plant reached and the motor torque command,
+and returns the worm torque of the last plant step; the Drake system
+(:class:`~hand_drake.hand.palm_drive.PalmDrive`) only moves those values in and out of its
+Context. Plain Python floats (this runs every plant step).
 
 Frames and signs: ψ (rad) is ``hand_palm_joint_a``'s angle, the movable fingers' angle about
 their lobe axes (0 and 180° the stops); the palm torque is about those axes, positive
@@ -31,7 +32,8 @@ _STOP_EPS = 1e-4
 
 class PalmDriveState(NamedTuple):
     """Everything the palm drive remembers between updates (immutable; field order = the
-    drive system's discrete-state groups, ``palm_drive``)."""
+    drive system's discrete-state groups, ``palm_drive``). The worm torque is an output of
+    a step, not memory: see :func:`step_palm_drive`."""
 
     # desired_state group: the wheel command to the plant's PD lock.
     wheel: float  #: wheel angle ψ_wheel, rad.
@@ -39,8 +41,6 @@ class PalmDriveState(NamedTuple):
     # motor_state group.
     theta: float  #: motor angle, motor rad (0 at ψ_min).
     omega: float  #: motor speed over the next step, motor rad/s.
-    # joint_torque group: the output of the last step (not read by the next one).
-    tau: float  #: worm torque about the lobe axes over the last plant step, N·m.
     # The drive's memory (its "memo" group).
     psi_dot_prev: float  #: ψ̇ at the last update, rad/s.
     load_prev: float  #: the motor's resisting load at the last update, motor N·m (≥ 0).
@@ -75,13 +75,12 @@ class PalmDriveConstants:
 
 
 def palm_state_at_rest(c: PalmDriveConstants, s: PalmDriveState, psi: float) -> PalmDriveState:
-    """``s`` with the wheel and motor at rest at ψ (rad); the last step's torque and the
-    drive's memory are kept."""
+    """``s`` with the wheel and motor at rest at ψ (rad); the drive's memory is kept."""
     return s._replace(wheel=psi, wheel_dot=0.0, theta=c.ratio * (psi - c.psi_min), omega=0.0)
 
 
 def step_palm_drive(c: PalmDriveConstants, s: PalmDriveState, psi: float, psi_dot: float,
-                    torque_command: float) -> PalmDriveState:
+                    torque_command: float) -> tuple[PalmDriveState, float]:
     """The palm drive's state after one update (module docstring).
 
     Args:
@@ -89,6 +88,11 @@ def step_palm_drive(c: PalmDriveConstants, s: PalmDriveState, psi: float, psi_do
         s: its state after the previous update (the wheel command the plant step just used).
         psi, psi_dot: the palm angle (rad) and rate (rad/s) at the end of that plant step.
         torque_command: motor torque command, N·m (clipped to the motor's peak; NaN → 0).
+
+    Returns:
+        ``(state, tau)``: the new state and the worm torque about the lobe axes (N·m,
+        positive turning the fingers' closing directions towards each other) the PD lock
+        applied over the last plant step.
     """
     h, ratio, eta = c.period, c.ratio, c.motor.efficiency
     theta, omega = s.theta, s.omega
@@ -118,4 +122,4 @@ def step_palm_drive(c: PalmDriveConstants, s: PalmDriveState, psi: float, psi_do
         link_inertia = c.inertia / (ratio * ratio * eta)
         omega_new = c.motor.next_speed(omega, torque, ((external, ratio),), (), link_inertia)
     theta += h * omega_new
-    return PalmDriveState(c.psi_min + theta / ratio, omega_new / ratio, theta, omega_new, tau, psi_dot, load)
+    return PalmDriveState(c.psi_min + theta / ratio, omega_new / ratio, theta, omega_new, psi_dot, load), tau
