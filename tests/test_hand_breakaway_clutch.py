@@ -139,7 +139,8 @@ def test_contact_force_on_link_1_is_tau_break_over_its_lever_arm():
 
 
 def test_tendon_torque_follows_eq_1_after_breakaway():
-    """Eq. 1 (ideal worms): after breakaway τ1 = τ_break and τ2 = G2 (τ_motor − τ_break/G1).
+    """Eq. 1 (ideal worms): after breakaway the clutch passes τ_break to joint 1 and
+    τ2 = G2 (τ_motor − τ_break/G1).
     The thumb starts just short of the peg with clutch memory (its joint 2 is at 78°, as if
     it had already slipped), creeps on to both contacts and is then squeezed with rising
     motor torque (the worm is non-backdrivable, so the torque only rises). Joint 1's worm
@@ -246,6 +247,10 @@ def test_reset_on_the_open_stops_sets_tau_break_to_k_times_the_reset_torque(rese
     assert breakaway - first <= 2, "joint 1 breaks away as it meets the peg"
     stay = [s for s in samples[breakaway:] if not s["link2_contact"]]
     assert len(stay) > 100
+    # The last 50 servo periods before link 2 arrives or the run ends (at the strongest
+    # setting the clutch's friction, τ_break / (G1 η), takes nearly all of the motor's
+    # torque, and joint 2 closes slowly).
+    # The weakest setting settles least close, about 1 % off.
     for s in stay[-50:]:
         assert s["tau"][0] == pytest.approx(tau_break, rel=0.015)
 
