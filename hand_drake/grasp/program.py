@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.grasp.primitives import PRIMITIVES
 
 ABORT = "abort"
 
@@ -57,16 +58,15 @@ class GraspProgram:
             raise InputError(f"program label {sorted(duplicate)[0]!r} is used twice")
         if ABORT in labels:
             raise InputError(f"program label {ABORT!r} is reserved")
-        from hand_drake.grasp.primitives import PRIMITIVES
-
         for i, s in enumerate(self.steps):
             where = f"program.steps[{i}]"
             if s.primitive not in PRIMITIVES:
                 raise InputError(f"{where}.primitive must be one of {', '.join(sorted(PRIMITIVES))}; got {s.primitive!r}")
             if s.on_failure != ABORT and s.on_failure not in labels:
                 raise InputError(f"{where}.on_failure must be a step label or {ABORT!r}; got {s.on_failure!r}")
-            if s.primitive == "goto" and s.params.get("label") not in labels:
-                raise InputError(f"{where}.params.label must name a step label; got {s.params.get('label')!r}")
+            for key in PRIMITIVES[s.primitive].LABEL_PARAMS:
+                if s.params.get(key) not in labels:
+                    raise InputError(f"{where}.params.{key} must name a step label; got {s.params.get(key)!r}")
             PRIMITIVES[s.primitive].validate(s.params, where=f"{where}.params")
 
     def index_of(self, label: str) -> int:

@@ -5,8 +5,9 @@ supervisor keeps in its Drake context (abstract state), so that a cloned context
 same program. Each tick the sequencer hands the current step's primitive the latest
 :class:`~hand_drake.grasp.observation.Observation`; a primitive sets the arm and hand
 commands and, when it is done, returns an :class:`Outcome`. The sequencer then records the
-primitive (name, start, end, outcome) and moves on: to the next step on success, to the
-step's ``on_failure`` label or to the end (a failed grasp) on failure (Fig. 20).
+primitive (name, start, end, outcome) and moves on: where the outcome says (``jump_to`` a
+label, or ``ends_program``), else to the next step on success, to the step's
+``on_failure`` label or to the end (a failed grasp) on failure (Fig. 20).
 """
 
 from __future__ import annotations
@@ -14,18 +15,15 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field
 
+from hand_drake.control.arm_command import ArmCommand
+from hand_drake.control.panic import panic_cause_text
 from hand_drake.grasp.observation import HandCommand, Observation
+from hand_drake.grasp.primitives import PRIMITIVES, Outcome
 from hand_drake.grasp.program import ABORT, GraspProgram
 
 # Instant primitives (goto, next_approach, closure, finish) may chain within one tick;
 # this bounds a program that loops without ever running a timed primitive.
 MAX_STEPS_PER_TICK = 16
-
-
-@dataclass(frozen=True)
-class Outcome:
-    success: bool
-    detail: str = ""
 
 
 @dataclass
@@ -78,8 +76,6 @@ class Sequencer:
     """Runs ``program`` with the episode's fixed ``setup`` (a GraspSetup)."""
 
     def __init__(self, program: GraspProgram, setup):
-        from hand_drake.grasp.primitives import PRIMITIVES
-
         self.program = program
         self.setup = setup
         self._primitives = PRIMITIVES
@@ -95,8 +91,6 @@ class Sequencer:
         if state.finished:
             return
         if obs.panic:
-            from hand_drake.control.panic import panic_cause_text
-
             self._finish(state, obs, False, f"panic line tripped: {panic_cause_text(obs.panic)}")
             return
         for _ in range(MAX_STEPS_PER_TICK):
@@ -113,11 +107,11 @@ class Sequencer:
                 step.primitive, state.t_start, obs.time_s, "success" if outcome.success else "failure",
                 outcome.detail, state.attempt, state.approach_angle_deg, dict(step.params)))
             state.memory = None
-            if step.primitive == "finish":
-                self._finish(state, obs, True, outcome.detail)
+            if outcome.ends_program:
+                self._finish(state, obs, outcome.success, outcome.detail)
                 return
-            if step.primitive == "goto":
-                state.pc = self.program.index_of(step.params["label"])
+            if outcome.jump_to is not None:
+                state.pc = self.program.index_of(outcome.jump_to)
             elif outcome.success:
                 state.pc += 1
                 if state.pc >= len(self.program.steps):
@@ -134,8 +128,6 @@ class Sequencer:
         self._finish(state, obs, False, f"program looped {MAX_STEPS_PER_TICK} instant steps in one tick")
 
     def _finish(self, state: SequencerState, obs: Observation, success: bool, reason: str) -> None:
-        from hand_drake.control.arm_command import ArmCommand
-
         state.finished, state.success, state.reason = True, success, reason
         state.current_primitive = ""
         if not success:

@@ -1,0 +1,125 @@
+"""The primitives that move only the hand's motors to a set shape: ``reset`` (open against
+the stops, setting τ_break), ``preshape`` (the mode's pre-grasp finger shape) and
+``unflex`` (open)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hand_drake.grasp.observation import MotorCommand
+from hand_drake.grasp.primitives.base import Outcome, Primitive, elapsed
+
+
+@dataclass(frozen=True)
+class ResetSettings:
+    # The clutches have taken τ_break when each is within this fraction of the target
+    # (the reset predicts τ_break far closer than this, App. B).
+    break_torque_tolerance_fraction: float = 0.01
+    # The palm DOF is where the mode approaches within this (palm-DOF rad).
+    palm_tolerance_rad: float = 0.05
+    # Not done before this (s): the hand servo takes the reset command a tick later.
+    min_time_s: float = 0.05
+
+
+@dataclass(frozen=True)
+class ShapeSettings:
+    """When the finger motors have taken a shape (preshape, unflex)."""
+
+    # Each motor within this of its pre-shape angle (motor rad; 64 per joint-1 rad).
+    preshape_tolerance_motor_rad: float = 0.5
+    # ... and slower than this (motor rad/s): the fingers have stopped moving.
+    motors_at_rest_rad_per_s: float = 1.0
+    # Open means joint 1 within this (rad, 3°) of its open stop.
+    open_margin_rad: float = 3 * math.pi / 180
+
+
+class Reset(Primitive):
+    """Opens every finger fully against its stops with the motor torque τ_reset and holds
+    it there until the clutches have taken τ_break = k·τ_reset (App. B); moves the palm DOF
+    to where the mode approaches (its preset; the pinch opens it) meanwhile."""
+
+    name = "reset"
+    PARAMS = {"break_torque_Nm": (1e-3, 10.0)}
+    Settings = ResetSettings
+
+    @dataclass
+    class Memory:
+        target_Nm: float  # the τ_break the reset sets
+
+    def start(self, seq, setup, params, obs):
+        target = float(params.get("break_torque_Nm", setup.break_torque_Nm))
+        reset_torque = target / setup.hand.breakaway.calibration_k
+        palm = MotorCommand("position", setup.palm_motor_angle(setup.approach_palm_angle_rad))
+        seq.hand_command = seq.hand_command.with_fingers([MotorCommand("torque", -reset_torque)] * 3).with_motor(3, palm)
+        return self.Memory(target)
+
+    def step(self, seq, setup, params, memory, obs):
+        s, target = self.settings, memory.target_Nm
+        settled = np.all(np.abs(obs.break_torque - target) <= s.break_torque_tolerance_fraction * target)
+        palm_there = (abs(obs.motor_angle[3] - setup.palm_motor_angle(setup.approach_palm_angle_rad))
+                      < s.palm_tolerance_rad * setup.palm_motor_per_joint)
+        if settled and palm_there and elapsed(seq, obs) > s.min_time_s:
+            seq.hand_command = seq.hand_command.with_fingers(
+                [MotorCommand("position", float(a)) for a in obs.motor_angle[:3]])
+            return Outcome(True, f"τ_break = {', '.join(f'{t:.3f}' for t in obs.break_torque)} N·m")
+        if elapsed(seq, obs) > setup.settings.reset_timeout_s:
+            return Outcome(False, f"breakaway torques {obs.break_torque.round(3).tolist()} N·m did not reach "
+                                  f"{target:.3f} N·m within {setup.settings.reset_timeout_s:g} s")
+        return None
+
+
+class Preshape(Primitive):
+    """The fingers take the mode's pre-grasp shape: each pre-shaped finger closes freely to
+    its joint-1 angle (position servo; ch. 3, Fig. 8: the pinch's curled movable fingers).
+    Instant for modes that approach with open fingers."""
+
+    name = "preshape"
+    Settings = ShapeSettings
+
+    @dataclass
+    class Memory:
+        targets: list  # per finger motor angle (rad); 0 = stays open
+
+    def start(self, seq, setup, params, obs):
+        targets = setup.preshape_motor_angles()
+        commands = [MotorCommand("position", t) if t > 0.0 else seq.hand_command.motors[i]
+                    for i, t in enumerate(targets)]
+        seq.hand_command = seq.hand_command.with_fingers(commands)
+        return self.Memory(list(targets))
+
+    def step(self, seq, setup, params, memory, obs):
+        s = self.settings
+        error = np.abs(obs.motor_angle[:3] - np.array(memory.targets))
+        if not any(t > 0.0 for t in memory.targets):
+            return Outcome(True, "open fingers")
+        if (np.all(error < s.preshape_tolerance_motor_rad)
+                and np.all(np.abs(obs.motor_speed[:3]) < s.motors_at_rest_rad_per_s)):
+            return Outcome(True, "pre-shaped: q1 = " + ", ".join(f"{math.degrees(q):.0f}°" for q in obs.finger_q1))
+        if elapsed(seq, obs) > setup.settings.unflex_timeout_s:
+            return Outcome(False, f"fingers did not take the pre-shape in time (motor errors {error.round(2).tolist()} rad)")
+        return None
+
+
+class Unflex(Primitive):
+    """Opens the fingers (position servo to the open motor angle) and the palm DOF to where
+    the mode approaches."""
+
+    name = "unflex"
+    Settings = ShapeSettings
+
+    def start(self, seq, setup, params, obs):
+        palm = MotorCommand("position", setup.palm_motor_angle(setup.approach_palm_angle_rad))
+        seq.hand_command = seq.hand_command.with_fingers([MotorCommand("position", 0.0)] * 3).with_motor(3, palm)
+        return super().start(seq, setup, params, obs)
+
+    def step(self, seq, setup, params, memory, obs):
+        s = self.settings
+        open_q1 = setup.hand.finger.joint1_open_rad + s.open_margin_rad
+        if np.all(obs.finger_q1 <= open_q1) and np.all(np.abs(obs.motor_speed[:3]) < s.motors_at_rest_rad_per_s):
+            return Outcome(True, "fingers open")
+        if elapsed(seq, obs) > setup.settings.unflex_timeout_s:
+            return Outcome(False, "fingers did not open in time")
+        return None
