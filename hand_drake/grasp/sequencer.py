@@ -50,7 +50,7 @@ class SequencerState:
     """Plain-data state of a running program (deep-copyable)."""
 
     pc: int = 0
-    memory: dict | None = None  # the running primitive's data; None before it starts
+    memory: object = None  # the running primitive's memory (its own dataclass); None before it starts
     t_start: float = 0.0
     attempt: int = 1
     approach_angle_deg: float = 0.0
@@ -73,12 +73,14 @@ class SequencerState:
 
 
 class Sequencer:
-    """Runs ``program`` with the episode's fixed ``setup`` (a GraspSetup)."""
+    """Runs ``program`` with the episode's fixed ``setup`` (a GraspSetup); ``primitives``
+    maps the program's primitive names to the objects that run them (default
+    :data:`~hand_drake.grasp.primitives.PRIMITIVES`)."""
 
-    def __init__(self, program: GraspProgram, setup):
+    def __init__(self, program: GraspProgram, setup, primitives: dict | None = None):
         self.program = program
         self.setup = setup
-        self._primitives = PRIMITIVES
+        self._primitives = PRIMITIVES if primitives is None else primitives
 
     def initial_state(self, initial_arm_command) -> SequencerState:
         state = SequencerState(approach_angle_deg=float(self.setup.approach_angle_deg))

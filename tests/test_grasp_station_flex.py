@@ -1,0 +1,66 @@
+"""One grasp primitive end to end on the full station (Drake simulation, not marked slow):
+reset → preshape → approach → reach → flex of the default scenario (the cylindrical mode
+round the can) through the supervisor, the PUMA controller, the hand servo, the drives
+and the sensors. What is asserted is measured: the tactile arrays, the clutches and worm
+torques the drives log, and where the object ended up."""
+
+import numpy as np
+import pytest
+
+from hand_drake.grasp.observation import FINGERS
+from hand_drake.hand.breakaway_clutch import SLIPPING
+from hand_drake.station.hand_close import STEPS, run_hand_close_on_station
+from hand_drake.station.scenario import load_scenario
+
+BREAK_TORQUE_NM = 0.8  # the default scenario's τ_break for the can
+
+
+@pytest.fixture(scope="module")
+def flexed():
+    scenario = load_scenario("defaults")
+    report, episode = run_hand_close_on_station(scenario)
+    return scenario, report, episode
+
+
+def test_the_flex_wraps_every_finger_round_the_can(flexed):
+    _, report, episode = flexed
+    assert [p["name"] for p in report["primitives"]] == list(STEPS)
+    assert all(p["outcome"] == "success" for p in report["primitives"])
+    station, context = episode.station, episode.simulator.get_context()
+    # The tactile arrays sense the can on both links of every finger, and on the palm.
+    obs = station.supervisor.observe(station.supervisor.GetMyContextFromRoot(context))
+    assert obs.finger_contacts.all(), obs.finger_contacts
+    assert obs.palm_contact
+
+
+def test_each_clutch_broke_away_at_tau_break_during_the_flex(flexed):
+    _, report, episode = flexed
+    station, context = episode.station, episode.simulator.get_context()
+    flex = report["primitives"][STEPS.index("flex")]
+    clutch = station.loggers["hand.clutch_state"].FindLog(context)
+    torque = station.loggers["hand.joint_torque"].FindLog(context)
+    t, states = clutch.sample_times(), clutch.data()
+    np.testing.assert_allclose(station.diagram.GetOutputPort("hand.break_torque").Eval(context),
+                               BREAK_TORQUE_NM, rtol=0.05)
+    for i, finger in enumerate(FINGERS):
+        slipping = np.flatnonzero(states[i] == SLIPPING)
+        assert slipping.size, f"{finger} never broke away"
+        k = int(slipping[0])
+        assert flex["t_start"] <= t[k] <= flex["t_end"], finger
+        # Joint 1's worm torque when the clutch let go: τ_break (App. B, Eq. 1).
+        tau1 = torque.data()[2 * i, np.searchsorted(torque.sample_times(), t[k])]
+        print(finger, tau1, torque.data()[2 * i, k - 3:k + 4])
+        assert tau1 == pytest.approx(BREAK_TORQUE_NM, rel=0.05), finger
+        # ... and link 2 is pulled on by the tendon.
+        assert report["fingers"][finger]["tendon_torque_Nm"] > 0.3, finger
+
+
+def test_the_can_stays_where_it_stood(flexed):
+    scenario, _, episode = flexed
+    station, context = episode.station, episode.simulator.get_context()
+    X_WO = station.plant.EvalBodyPoseInWorld(station.plant.GetMyContextFromRoot(context), station.object_body)
+    moved = np.linalg.norm(X_WO.translation()[:2] - np.asarray(scenario.object.xy_m))
+    print("moved", moved)
+    assert moved < 0.010  # co-control centres it; nothing pushes it away
+    z = np.asarray(episode.truth.object_z)
+    assert np.ptp(z[10:]) < 1e-3  # still standing on the table
