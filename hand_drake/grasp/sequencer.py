@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from hand_drake.control.arm_command import ArmCommand
 from hand_drake.control.panic import panic_cause_text
 from hand_drake.grasp.observation import HandCommand, Observation
-from hand_drake.grasp.primitives import PRIMITIVES, Outcome
+from hand_drake.grasp.primitives import PRIMITIVES, Outcome  # Outcome: also importable from here
 from hand_drake.grasp.program import ABORT, GraspProgram
 
 # Instant primitives (goto, next_approach, closure, finish) may chain within one tick;

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hand_drake.grasp.primitives.base import Primitive
 from hand_drake.grasp.primitives.flex_grips import CENTRING_AXES, FLEX_BY_GRIP
-from hand_drake.grasp.primitives.flex_state import Centring, FingerFlex, FingerPhase, FlexMemory, FlexSettings
+from hand_drake.grasp.primitives.flex_state import Centring, FingerPhase, FingerState, FlexMemory, FlexSettings
 
 
 class Flex(Primitive):
@@ -24,7 +24,7 @@ class Flex(Primitive):
     Settings = FlexSettings
 
     def start(self, seq, setup, params, obs):
-        memory = FlexMemory([FingerFlex(FingerPhase.CLOSING if use else FingerPhase.IDLE, float(obs.motor_angle[i]))
+        memory = FlexMemory([FingerState(FingerPhase.CLOSING if use else FingerPhase.IDLE, float(obs.motor_angle[i]))
                              for i, use in enumerate(setup.behaviour.flex_fingers)])
         FLEX_BY_GRIP[setup.behaviour.grip].start(seq, setup, obs, memory)
         axis = setup.behaviour.centering_axis

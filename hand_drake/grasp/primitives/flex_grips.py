@@ -13,7 +13,7 @@ from hand_drake.control.arm_command import ArmCommand
 from hand_drake.grasp.approach import flange_target
 from hand_drake.grasp.observation import FINGERS, MotorCommand
 from hand_drake.grasp.primitives.base import Outcome, elapsed
-from hand_drake.grasp.primitives.flex_state import FingerPhase, FlexMemory, FlexSettings, PalmFlex, PalmPhase
+from hand_drake.grasp.primitives.flex_state import FingerPhase, FlexMemory, FlexSettings, PalmPhase, PalmState
 from hand_drake.grasp.primitives.reach import REACH_STYLES
 from hand_drake.puma.kinematics import UnreachablePoseError, solve_nearest
 
@@ -151,7 +151,7 @@ class PinchFlex:
 
     def start(self, seq, setup, obs, memory):
         seq.hand_command = seq.hand_command.with_motor(3, MotorCommand("velocity", setup.settings.pinch_speed_rad_per_s))
-        memory.palm = PalmFlex()
+        memory.palm = PalmState()
 
     def step(self, seq, setup, memory, obs, s):
         st, palm = setup.settings, memory.palm

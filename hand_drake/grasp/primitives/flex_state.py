@@ -30,7 +30,7 @@ class FingerPhase(enum.Enum):
 
 
 @dataclass
-class FingerFlex:
+class FingerState:
     phase: FingerPhase
     motor_start_rad: float  # the motor angle when flex started
     stalled_ticks: int = 0  # ticks running the motor has been slower than the stall speed
@@ -43,7 +43,7 @@ class PalmPhase(enum.Enum):
 
 
 @dataclass
-class PalmFlex:
+class PalmState:
     phase: PalmPhase = PalmPhase.CLOSING
     stalled_ticks: int = 0
     moved: bool = False
@@ -62,6 +62,6 @@ class Centring:
 
 @dataclass
 class FlexMemory:
-    fingers: list  # FingerFlex per finger
+    fingers: list  # FingerState per finger
     centring: Centring | None = None
-    palm: PalmFlex | None = None  # the pinch's palm motor
+    palm: PalmState | None = None  # the pinch's palm motor
