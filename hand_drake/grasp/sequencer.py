@@ -5,8 +5,9 @@ supervisor keeps in its Drake context (abstract state), so that a cloned context
 same program. Each tick the sequencer hands the current step's primitive the latest
 :class:`~hand_drake.grasp.observation.Observation`; a primitive sets the arm and hand
 commands and, when it is done, returns an :class:`Outcome`. The sequencer then records the
-primitive (name, start, end, outcome) and moves on: to the next step on success, to the
-step's ``on_failure`` label or to the end (a failed grasp) on failure (Fig. 20).
+primitive (name, start, end, outcome) and moves on: where the outcome says (``jump_to`` a
+label, or ``ends_program``), else to the next step on success, to the step's
+``on_failure`` label or to the end (a failed grasp) on failure (Fig. 20).
 """
 
 from __future__ import annotations
@@ -14,19 +15,16 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass, field
 
+from hand_drake.control.arm_command import ArmCommand
 from hand_drake.control.hand_commands import HandCommand
+from hand_drake.control.panic import panic_cause_text
 from hand_drake.grasp.observation import Observation
+from hand_drake.grasp.primitives import PRIMITIVES, Outcome  # Outcome: also importable from here
 from hand_drake.grasp.program import ABORT, GraspProgram
 
 # Instant primitives (goto, next_approach, closure, finish) may chain within one tick;
 # this bounds a program that loops without ever running a timed primitive.
 MAX_STEPS_PER_TICK = 16
-
-
-@dataclass(frozen=True)
-class Outcome:
-    success: bool
-    detail: str = ""
 
 
 @dataclass
@@ -53,7 +51,7 @@ class SequencerState:
     """Plain-data state of a running program (deep-copyable)."""
 
     pc: int = 0
-    memory: dict | None = None  # the running primitive's data; None before it starts
+    memory: object = None  # the running primitive's memory (its own dataclass); None before it starts
     t_start: float = 0.0
     attempt: int = 1
     approach_angle_deg: float = 0.0
@@ -76,14 +74,14 @@ class SequencerState:
 
 
 class Sequencer:
-    """Runs ``program`` with the episode's fixed ``setup`` (a GraspSetup)."""
+    """Runs ``program`` with the episode's fixed ``setup`` (a GraspSetup); ``primitives``
+    maps the program's primitive names to the objects that run them (default
+    :data:`~hand_drake.grasp.primitives.PRIMITIVES`)."""
 
-    def __init__(self, program: GraspProgram, setup):
-        from hand_drake.grasp.primitives import PRIMITIVES
-
+    def __init__(self, program: GraspProgram, setup, primitives: dict | None = None):
         self.program = program
         self.setup = setup
-        self._primitives = PRIMITIVES
+        self._primitives = PRIMITIVES if primitives is None else primitives
 
     def initial_state(self, initial_arm_command) -> SequencerState:
         state = SequencerState(approach_angle_deg=float(self.setup.approach_angle_deg))
@@ -96,8 +94,6 @@ class Sequencer:
         if state.finished:
             return
         if obs.panic:
-            from hand_drake.control.panic import panic_cause_text
-
             self._finish(state, obs, False, f"panic line tripped: {panic_cause_text(obs.panic)}")
             return
         for _ in range(MAX_STEPS_PER_TICK):
@@ -114,11 +110,11 @@ class Sequencer:
                 step.primitive, state.t_start, obs.time_s, "success" if outcome.success else "failure",
                 outcome.detail, state.attempt, state.approach_angle_deg, dict(step.params)))
             state.memory = None
-            if step.primitive == "finish":
-                self._finish(state, obs, True, outcome.detail)
+            if outcome.ends_program:
+                self._finish(state, obs, outcome.success, outcome.detail)
                 return
-            if step.primitive == "goto":
-                state.pc = self.program.index_of(step.params["label"])
+            if outcome.jump_to is not None:
+                state.pc = self.program.index_of(outcome.jump_to)
             elif outcome.success:
                 state.pc += 1
                 if state.pc >= len(self.program.steps):
@@ -135,8 +131,6 @@ class Sequencer:
         self._finish(state, obs, False, f"program looped {MAX_STEPS_PER_TICK} instant steps in one tick")
 
     def _finish(self, state: SequencerState, obs: Observation, success: bool, reason: str) -> None:
-        from hand_drake.control.arm_command import ArmCommand
-
         state.finished, state.success, state.reason = True, success, reason
         state.current_primitive = ""
         if not success:
