@@ -8,6 +8,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from hand_drake.errors import InputError
+
 
 def _umask() -> int:
     mask = os.umask(0)
@@ -65,8 +67,6 @@ def _to_jsonable(obj):
 def check_output_path(name: str, path, suffixes) -> Path:
     """Validates an output path argument before any work starts (so that a bad path is
     reported at once, not after a simulation). Raises InputError naming ``name``."""
-    from hand_drake.errors import InputError
-
     path = Path(path)
     if path.suffix.lower() not in suffixes:
         raise InputError(f"{name} must end in {' or '.join(suffixes)}, got {str(path)!r}")

@@ -138,13 +138,13 @@ def test_a_trial_that_hangs_past_its_time_limit_is_a_timeout_row(tmp_path):
 def test_a_report_with_nan_is_a_failed_row(monkeypatch):
     # No real episode gives NaN on demand, so the episode is replaced by one whose report
     # holds a NaN in a nested field: the trial must not pass it on as numbers.
-    import hand_drake.episode.runner as episode
+    import hand_drake.campaign.trial as trial  # the trial calls the run_episode it imported
 
     class Fake:
         report = {"success": True, "failure_reason": "", "lift_height_m": 0.12, "sim_time_s": 9.0,
                   "closure": {"forces_N": [1.0, float("nan")]}, "wall_time_s": 1.0}
 
-    monkeypatch.setattr(episode, "run_episode", lambda scenario: Fake())
+    monkeypatch.setattr(trial, "run_episode", lambda scenario: Fake())
     params = sample_trials(load_scenario("defaults").campaign, 0, 1)[0]
     result = run_trial_in_process({}, params)
     row = result["row"]
@@ -154,12 +154,12 @@ def test_a_report_with_nan_is_a_failed_row(monkeypatch):
 
 
 def test_an_exception_inside_the_episode_is_a_failed_row(monkeypatch):
-    import hand_drake.episode.runner as episode
+    import hand_drake.campaign.trial as trial  # the trial calls the run_episode it imported
 
     def explode(scenario):
         raise RuntimeError("MultibodyPlant: contact\nsolver failed")
 
-    monkeypatch.setattr(episode, "run_episode", explode)
+    monkeypatch.setattr(trial, "run_episode", explode)
     params = TrialParams(0, 5, "box", None, 0.0, 0.0, 0.0, None, None, None)
     row = run_trial_in_process({"hand": {"mode": "hook"}}, params)["row"]
     assert row["status"] == "error" and row["grasp_mode"] == "hook"

@@ -9,7 +9,7 @@ import pytest
 
 from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.hand.breakaway_clutch import SLIPPING
-from hand_drake.station.hand_close import STEPS, run_hand_close_on_station
+from hand_drake.episode.hand_close import STEPS, run_hand_close_on_station
 from hand_drake.station.scenario import load_scenario
 
 BREAK_TORQUE_NM = 0.8  # the default scenario's τ_break for the can

@@ -22,7 +22,11 @@ import time
 from pathlib import Path
 
 from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, cpu_model
+from hand_drake.campaign.runner import read_rows, run_campaign, timing_path
+from hand_drake.campaign.trial import TIMING_FIELDS
 from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.station.scenario import load_scenario
+from hand_drake.station.typed_yaml import to_data
 
 
 def _children_cpu_s() -> float:
@@ -33,10 +37,6 @@ def _children_cpu_s() -> float:
 def _campaign(scenario, num_trials: int, workers: int, out: Path) -> dict:
     """Runs the campaign; its wall time, rows, mean trial-process wall time and the CPU
     time of its trial processes."""
-    from hand_drake.campaign.runner import read_rows, run_campaign, timing_path
-    from hand_drake.campaign.trial import TIMING_FIELDS
-    from hand_drake.station.typed_yaml import to_data
-
     cpu_start, start = _children_cpu_s(), time.perf_counter()
     result = run_campaign(to_data(scenario), scenario.campaign, num_trials=num_trials, seed=0, out_path=out,
                           workers=workers, progress=False)
@@ -52,8 +52,6 @@ def run_benchmark(num_trials: int = 12, sim_time_s: float | None = 2.0, scenario
     """The figures as a dict (see the module docstring); ``sim_time_s=None`` keeps the
     scenario's ``max_sim_time_s``."""
     from dataclasses import replace
-
-    from hand_drake.station.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
     if sim_time_s is not None:

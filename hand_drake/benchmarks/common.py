@@ -16,6 +16,7 @@ import time
 
 from hand_drake.errors import InputError
 from hand_drake.io import check_output_path, write_json_report
+from hand_drake.station.builder import add_station_plant, build_station
 
 
 def cpu_model() -> str:
@@ -78,8 +79,6 @@ def physics_floor_s_per_s(scenario, duration_s: float) -> dict:
     Returns the wall time per simulated second and the step count."""
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
-
-    from hand_drake.station.builder import add_station_plant, build_station
 
     station = build_station(scenario)
     context = station.diagram.CreateDefaultContext()

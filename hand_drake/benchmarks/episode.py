@@ -22,7 +22,8 @@ from multiprocessing import get_context
 
 from hand_drake.benchmarks.common import (benchmark_main, benchmark_parser, format_table, machine, machine_line,
                                           peak_rss_MB, positive)
-from hand_drake.station.scenario import load_scenario
+from hand_drake.episode.runner import run_episode
+from hand_drake.station.scenario import Scenario, load_scenario
 
 TARGET_REALTIME_FACTOR = 2.0
 TARGET_PEAK_MEMORY_MB = 1024.0
@@ -30,8 +31,6 @@ TARGET_PEAK_MEMORY_MB = 1024.0
 
 def one_episode(scenario) -> dict:
     """Runs one episode in this process; its timings, outcome and peak memory."""
-    from hand_drake.episode.runner import run_episode
-
     cpu_start = time.process_time()
     report = run_episode(scenario).report
     return {"success": report["success"], "failure_reason": report["failure_reason"],
@@ -41,8 +40,6 @@ def one_episode(scenario) -> dict:
 
 
 def run_benchmark(runs: int = 3, scenario=None) -> dict:
-    from hand_drake.station.scenario import Scenario
-
     scenario = scenario or Scenario()
     results = []
     for _ in range(runs):

@@ -22,6 +22,11 @@ import numpy as np
 
 from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, cpu_model
 from hand_drake.errors import InputError
+from hand_drake.planar.closure import form_closure_lp, positively_spans
+from hand_drake.planar.equation6 import STABLE, equation6_batch
+from hand_drake.planar.hand_geometry import PlanarHand
+from hand_drake.planar.planner import plan_grasp, sweep_approach_angles
+from hand_drake.planar.shapes import named_shape
 
 
 def _best_time(fn, repeat):
@@ -55,12 +60,6 @@ def random_wrench_sets(n, k, rng):
 
 
 def run_benchmark(eq6_size=200_000, closure_size=100_000, lp_size=300, plan_angles=72, repeat=3, seed=0) -> dict:
-    from hand_drake.planar.closure import form_closure_lp, positively_spans
-    from hand_drake.planar.equation6 import STABLE, equation6_batch
-    from hand_drake.planar.hand_geometry import PlanarHand
-    from hand_drake.planar.planner import plan_grasp, sweep_approach_angles
-    from hand_drake.planar.shapes import named_shape
-
     rng = np.random.default_rng(seed)
     hand = PlanarHand()
     theta, d = random_grasps(eq6_size, hand, rng)

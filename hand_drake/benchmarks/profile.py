@@ -19,18 +19,18 @@ from collections import defaultdict
 from contextlib import contextmanager
 
 from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, format_table, machine, machine_line, positive
-from hand_drake.station.scenario import load_scenario
+from hand_drake.control.hand_servo import HandServo
+from hand_drake.control.puma_controller import PumaController
+from hand_drake.grasp.supervisor import Supervisor
+from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque
+from hand_drake.sensors.tactile_array import TactileArray
+from hand_drake.station import hand_systems
+from hand_drake.station.builder import build_station
+from hand_drake.station.scenario import Scenario, load_scenario
 
 
 def leaf_system_classes() -> list:
     """The hand_drake LeafSystem classes a station holds."""
-    from hand_drake.control.hand_servo import HandServo
-    from hand_drake.control.puma_controller import PumaController
-    from hand_drake.grasp.supervisor import Supervisor
-    from hand_drake.station import hand_systems
-    from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque
-    from hand_drake.sensors.tactile_array import TactileArray
-
     classes = [HandServo, PumaController, Supervisor, FingertipForceTorque, TactileArray]
     classes += [c for c in vars(hand_systems).values()
                 if isinstance(c, type) and hasattr(c, "_update") and c not in classes]
@@ -85,9 +85,6 @@ def _group(name: str) -> str:
 
 
 def run_benchmark(duration_s: float = 5.0, scenario=None) -> dict:
-    from hand_drake.station.builder import build_station
-    from hand_drake.station.scenario import Scenario
-
     scenario = scenario or Scenario()
     with timed_updates() as totals:
         station = build_station(scenario)

@@ -22,15 +22,14 @@ import time
 
 from hand_drake.benchmarks.common import (benchmark_main, benchmark_parser, format_table, machine, machine_line,
                                           physics_floor_s_per_s, positive)
-from hand_drake.station.scenario import load_scenario
+from hand_drake.station.builder import build_station
+from hand_drake.station.scenario import Scenario, load_scenario
 
 TARGET_RATIO = 1.25
 
 
 def station_s_per_s(scenario, duration_s: float) -> dict:
     """Wall time of the full station simulating ``duration_s`` (s per simulated s)."""
-    from hand_drake.station.builder import build_station
-
     station = build_station(scenario)
     simulator = station.create_simulator()
     simulator.Initialize()
@@ -43,8 +42,6 @@ def station_s_per_s(scenario, duration_s: float) -> dict:
 
 
 def run_benchmark(duration_s: float = 5.0, repeat: int = 3, scenario=None) -> dict:
-    from hand_drake.station.scenario import Scenario
-
     scenario = scenario or Scenario()
     stations, floors = [], []
     for _ in range(repeat):

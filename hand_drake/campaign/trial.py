@@ -26,6 +26,9 @@ import time
 from pathlib import Path
 
 from hand_drake.campaign.sampling import TrialParams
+from hand_drake.episode.runner import run_episode
+from hand_drake.objects.catalogue import CATALOGUE
+from hand_drake.station.scenario import scenario_from_data
 
 # Row columns copied from the episode report (report key -> column). Wall-clock figures
 # go to the timing record instead, so that re-running a campaign with the same seed
@@ -55,8 +58,6 @@ _RUNNING_LOCK = threading.Lock()
 def scenario_for_trial(scenario_data: dict, params: TrialParams):
     """The scenario of one trial: the campaign scenario with the sampled values applied
     (InputError when the scenario refuses one)."""
-    from hand_drake.station.scenario import scenario_from_data
-
     data = json.loads(json.dumps(scenario_data))
     data["seed"] = params.seed
     data.pop("campaign", None)
@@ -79,8 +80,6 @@ def scenario_for_trial(scenario_data: dict, params: TrialParams):
 
 def _expected_mode(scenario_data: dict, params: TrialParams) -> str:
     """The grasp mode a trial uses (sampled, the scenario's, or the object's default)."""
-    from hand_drake.objects.catalogue import CATALOGUE
-
     if params.mode is not None:
         return params.mode
     mode = (scenario_data.get("hand") or {}).get("mode")
@@ -134,8 +133,6 @@ def _timing(params: TrialParams, report: dict | None = None, **extra) -> dict:
 
 def run_trial_in_process(scenario_data: dict, params: TrialParams) -> dict:
     """Runs the trial in this process and returns ``{"row": ..., "timing": ...}``."""
-    from hand_drake.episode.runner import run_episode
-
     try:
         scenario = scenario_for_trial(scenario_data, params)
         report = run_episode(scenario).report

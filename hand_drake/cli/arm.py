@@ -17,6 +17,10 @@ import math
 import sys
 
 from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.io import check_output_path, write_json_report
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
 
 MAX_DURATION_S = 600.0
 
@@ -54,7 +58,6 @@ def parse_joints_deg(text: str):
 
 
 def run(args) -> int:
-    from hand_drake.io import check_output_path
     from hand_drake.puma.named_poses import named_pose
 
     # Every argument is checked before any simulation starts, so nothing is half-written.
@@ -77,7 +80,6 @@ def run(args) -> int:
             raise InputError("--duration cannot be combined with --scenario (the station's move runs until the arm "
                              "is at rest on its target)")
 
-    from hand_drake.io import write_json_report
     from hand_drake.station.arm_bench import run_arm_move
     from hand_drake.visualization import meshcat_for_cli, write_static_html
 

@@ -18,6 +18,12 @@ from __future__ import annotations
 
 import re
 
+from hand_drake.errors import InputError
+from hand_drake.io import check_output_path
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
+
 DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
 # run_campaign's messages name its arguments; the command line's name its flags.
 _FLAG_WORDING = (
@@ -47,8 +53,6 @@ def add_arguments(parser):
 
 def _integer(name, text, low, high):
     """``text`` as an integer in [low, high], or InputError naming ``name``."""
-    from hand_drake.errors import InputError
-
     try:
         value = int(str(text).strip())
     except ValueError:
@@ -60,8 +64,6 @@ def _integer(name, text, low, high):
 
 def check_dask_address(address: str) -> str:
     """``scheme://host:port`` (scheme one of DASK_SCHEMES) or ``host:port``."""
-    from hand_drake.errors import InputError
-
     match = re.fullmatch(r"(?:([a-z]+)://)?([^\s/:]+|\[[0-9a-fA-F:]+\])(?::(\d{1,5}))?", address.strip())
     ok = match is not None and (match.group(1) in DASK_SCHEMES or (match.group(1) is None and match.group(3)))
     if not ok:
@@ -73,8 +75,6 @@ def check_dask_address(address: str) -> str:
 def in_flag_terms(error):
     """``error`` (an InputError of run_campaign) worded with the command line's flags
     instead of run_campaign's argument names."""
-    from hand_drake.errors import InputError
-
     message = str(error)
     for pattern, flag_wording in _FLAG_WORDING:
         message = re.sub(pattern, flag_wording, message)
@@ -90,11 +90,9 @@ def summary_paths(out):
 
 
 def run(args) -> int:
-    from hand_drake.io import check_output_path
+    from hand_drake.campaign.runner import MAX_TRIALS, MAX_WORKERS
     from hand_drake.station.scenario import load_scenario
     from hand_drake.station.typed_yaml import to_data
-
-    from hand_drake.campaign.runner import MAX_TRIALS, MAX_WORKERS
 
     # Every argument is checked before anything is written.
     num_trials = _integer("--trials", args.trials, 1, MAX_TRIALS)
@@ -108,8 +106,6 @@ def run(args) -> int:
 
     from hand_drake.campaign.runner import run_campaign, timing_path
     from hand_drake.campaign.summary import plot_summary, summarize, write_summary_json
-    from hand_drake.errors import InputError
-
     try:
         result = run_campaign(to_data(scenario), scenario.campaign, num_trials=num_trials, seed=seed, out_path=out,
                               workers=workers, dask_address=dask_address, resume=args.resume,

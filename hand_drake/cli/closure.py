@@ -11,6 +11,11 @@ default the largest distance of a contact from the origin) define ε (convention
 "rank": int}``, or a list of them for a list.
 """
 
+from hand_drake.errors import InputError, require_finite_in_range
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
+
 _KEYS = {"contacts", "mu", "origin", "torque_scale"}
 
 
@@ -20,8 +25,6 @@ def add_arguments(parser):
 
 
 def _pair(value, what):
-    from hand_drake.errors import InputError, require_finite_in_range
-
     if not isinstance(value, list) or len(value) != 2:
         raise InputError(f"{what} must be a list of two numbers, got {value!r}")
     return [require_finite_in_range(f"{what}[{k}]", v) for k, v in enumerate(value)]
@@ -30,8 +33,6 @@ def _pair(value, what):
 def parse_problem(obj, label: str):
     """Validated (points, normals, mu, origin, torque_scale) of one problem object."""
     import math
-
-    from hand_drake.errors import InputError, require_finite_in_range
 
     if not isinstance(obj, dict):
         raise InputError(f"{label} must be an object with a \"contacts\" list")
@@ -65,7 +66,6 @@ def run(args) -> int:
     import json
     from pathlib import Path
 
-    from hand_drake.errors import InputError
     from hand_drake.planar.closure import analyze_contacts
 
     path = Path(args.contacts)

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+from hand_drake.errors import InputError
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
+
 
 def add_arguments(parser):
     parser.add_argument("--out", default=None, help="output directory (default: ./diagrams, the repository's when run from its root)")
@@ -12,7 +17,6 @@ def add_arguments(parser):
 def run(args) -> int:
     from pathlib import Path
 
-    from hand_drake.errors import InputError
     from hand_drake.station.diagrams import DIAGRAMS_DIR, expected_diagrams, write_diagrams
 
     out = Path(args.out) if args.out else DIAGRAMS_DIR

@@ -7,6 +7,11 @@ reason is printed and reported); 2 on bad input (one line on stderr, nothing wri
 from __future__ import annotations
 
 from hand_drake.episode.summary import summary_text
+from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.io import check_output_path, write_json_report
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
 
 
 def add_arguments(parser):
@@ -30,14 +35,11 @@ def add_arguments(parser):
 
 
 def _number(name, text, low=None, high=None, unit=""):
-    from hand_drake.errors import require_finite_in_range
-
     return require_finite_in_range(name, text, low, high, unit=unit)
 
 
 def scenario_from_args(args):
     """The scenario the arguments describe (InputError on any bad value)."""
-    from hand_drake.errors import InputError
     from hand_drake.station.scenario import load_scenario, with_overrides
 
     scenario = load_scenario(args.scenario)
@@ -87,8 +89,6 @@ def _check_object(scenario):
 
 
 def run(args) -> int:
-    from hand_drake.io import check_output_path
-
     scenario = scenario_from_args(args)
     record = check_output_path("--record", args.record, (".html",)) if args.record else None
     report_path = check_output_path("--report", args.report, (".json",)) if args.report else None
@@ -96,7 +96,6 @@ def run(args) -> int:
     linger = None if args.linger is None else _number("--linger", args.linger, 0.0, 86400.0, "s")
 
     from hand_drake.episode.runner import run_episode
-    from hand_drake.io import write_json_report
     from hand_drake.visualization import meshcat_for_cli, write_static_html
 
     meshcat = meshcat_for_cli(not args.no_meshcat, record is not None)

@@ -16,6 +16,12 @@ from __future__ import annotations
 
 import argparse
 
+from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.io import check_output_path, write_json_report
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
+
 
 def add_arguments(parser: argparse.ArgumentParser):
     parser.add_argument("--mode", default=None,
@@ -36,8 +42,6 @@ def add_arguments(parser: argparse.ArgumentParser):
 
 def run(args) -> int:
     from hand_drake.station.hand_demo import HandDemoConfig, run_hand_demo
-    from hand_drake.io import check_output_path, write_json_report
-
     if args.scenario is not None:
         return _run_on_station(args)
     config = HandDemoConfig(mode=args.mode or "cylindrical", break_torque_Nm=args.break_torque,
@@ -75,8 +79,6 @@ def _print_fingers(fingers: dict):
 
 
 def _run_on_station(args) -> int:
-    from hand_drake.errors import InputError, require_finite_in_range
-    from hand_drake.io import check_output_path, write_json_report
     from hand_drake.station.scenario import load_scenario, with_overrides
 
     if args.duration is not None:
@@ -100,7 +102,6 @@ def _run_on_station(args) -> int:
     report_path = check_output_path("--report", args.report, (".json",)) if args.report else None
 
     from hand_drake.episode.hand_close import run_hand_close_on_station
-
     from hand_drake.visualization import meshcat_for_cli
 
     meshcat = meshcat_for_cli(not args.no_meshcat, record is not None)

@@ -11,6 +11,10 @@ not the grasp is stable (the verdict is in the output), 2 on bad input.
 import math
 
 from hand_drake.errors import require_finite_in_range
+from hand_drake.io import check_output_path
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
 
 
 def add_arguments(parser):
@@ -33,9 +37,8 @@ def add_arguments(parser):
 def run(args) -> int:
     import json
 
-    from hand_drake.io import check_output_path
-    from hand_drake.planar.plotting import data_lines, verdict_text
     from hand_drake.planar.planner import plan_grasp
+    from hand_drake.planar.plotting import data_lines, verdict_text
     from hand_drake.planar.shapes import load_polygon, named_shape
     from hand_drake.planar.simulator import simulate_grasp
 

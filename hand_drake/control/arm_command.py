@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.puma.joint_targets import validate_joint_target
 from hand_drake.transforms import rigid_transform_rows
 
 MODES = ("joint", "line", "stop")
@@ -120,8 +121,6 @@ class ArmCommand:
                     and getattr(self, field.name) is not None):
                 raise InputError(f"ArmCommand.{field.name} does not apply to mode={self.mode!r}; leave it None")
         if self.mode == "joint":
-            from hand_drake.puma.joint_targets import validate_joint_target
-
             if self.q_target_rad is None:
                 raise InputError("ArmCommand.q_target_rad (6 joint angles, rad) is required for mode='joint'")
             q = validate_joint_target(self.q_target_rad, name="ArmCommand.q_target_rad")

@@ -35,6 +35,8 @@ import math
 from dataclasses import dataclass, replace
 from enum import IntEnum
 
+from hand_drake.errors import InputError
+
 
 class PanicCause(IntEnum):
     """Why a side pulled the panic line; the value is the code carried on the signal."""
@@ -162,8 +164,6 @@ def panic_events(cause_samples, trip_time_samples) -> list:
     ``panic_trip_time_s`` outputs (equal-length sequences, e.g. the rows of two
     VectorLogSink logs): one :class:`PanicEvent` per distinct (trip time, cause), in order."""
     if len(cause_samples) != len(trip_time_samples):
-        from hand_drake.errors import InputError
-
         raise InputError(f"panic_events needs as many cause samples as trip-time samples, got "
                          f"{len(cause_samples)} and {len(trip_time_samples)}")
     events, seen = [], set()

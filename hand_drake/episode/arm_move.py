@@ -13,14 +13,15 @@ import time
 
 import numpy as np
 
+from hand_drake.episode.runner import run_episode
 from hand_drake.puma.joint_targets import validate_joint_target
+from hand_drake.puma.named_poses import named_pose
 from hand_drake.station.arm_bench import SETTLE_MARGIN_S, ArmMoveResult, planned_duration_s, tracking_and_settle
+from hand_drake.station.scenario import with_overrides
 
 
 def arm_move_scenario(scenario, q_target_rad):
     """``scenario`` with its program replaced by the move to ``q_target_rad`` (6 angles)."""
-    from hand_drake.station.scenario import with_overrides
-
     q = validate_joint_target(q_target_rad, name="target")
     steps = [{"primitive": "move_arm", "params": {"joints_deg": [float(x) for x in np.degrees(q)]}},
              {"primitive": "finish"}]
@@ -33,9 +34,6 @@ def run_arm_move_on_station(scenario, q_target_rad, *, meshcat=None, record: boo
     EpisodeResult)``. Tracking error is the largest |q − q_commanded| over the logged
     samples (logging on in the scenario); ``target_reached`` is the move's outcome;
     ``torque_saturated`` is the controller's clamp flag at the end."""
-    from hand_drake.episode.runner import run_episode
-    from hand_drake.puma.named_poses import named_pose
-
     move = arm_move_scenario(scenario, q_target_rad)
     q_target = np.asarray(validate_joint_target(q_target_rad, name="target"))
     q_initial = named_pose(scenario.arm.initial_pose)

@@ -12,25 +12,23 @@ from __future__ import annotations
 
 import numpy as np
 
+from hand_drake.episode.runner import run_episode
+from hand_drake.errors import InputError
+from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING
 from hand_drake.params.upenn_hand import FINGERS
+from hand_drake.station.scenario import with_overrides
 
 STEPS = ("reset", "preshape", "approach", "reach", "flex", "finish")
 
 
 def hand_close_scenario(scenario):
     """``scenario`` with its program replaced by reset → … → flex (one attempt)."""
-    from hand_drake.station.scenario import with_overrides
-
     return with_overrides(scenario, program={"steps": [{"primitive": p} for p in STEPS], "max_attempts": 1})
 
 
 def run_hand_close_on_station(scenario, *, meshcat=None, record: bool = False, realtime_rate: float = 0.0):
     """Runs the program; returns ``(report dict, EpisodeResult)``. Needs the scenario's
     logging on (the breakaway instants come from the clutch-state log)."""
-    from hand_drake.errors import InputError
-    from hand_drake.episode.runner import run_episode
-    from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING
-
     if not scenario.logging.enabled:
         raise InputError("scenario.logging.enabled must be true for the hand demo on the station "
                          "(the breakaway times come from the clutch-state log)")

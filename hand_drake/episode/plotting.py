@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hand_drake.io import atomic_write_bytes
 from hand_drake.params.upenn_hand import FINGERS
 
 _PRIMITIVE_COLOURS = {"reset": "#dddddd", "approach": "#e8f0ff", "reach": "#d0e4ff", "flex": "#ffe0c0",
@@ -75,6 +76,4 @@ def plot_episode(result, path) -> Path:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=100)
     plt.close(fig)
-    from hand_drake.io import atomic_write_bytes
-
     return atomic_write_bytes(path, buffer.getvalue())

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hand_drake.station.builder import build_station
 from hand_drake.station.scenario import Scenario
 
 LIFT_REQUIRED_M = 0.10
@@ -63,8 +64,6 @@ def run_episode(scenario: Scenario, *, meshcat=None, record: bool = False, realt
     ``scenario.max_sim_time_s``. With ``meshcat``, ``record`` keeps a recording for
     :func:`hand_drake.visualization.write_static_html`. ``progress(t, primitive)`` is
     called every supervisor period."""
-    from hand_drake.station.builder import build_station
-
     build_start = time.perf_counter()
     station = build_station(scenario, meshcat=meshcat)
     simulator = station.create_simulator()

@@ -24,8 +24,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from hand_drake.errors import InputError
+from hand_drake.grasp.finger_sweep import (fingertip_depth_m, free_closing_angles, joint2_point, knuckles_H,
+                                           link2_palmar_normal, link2_palmar_point)
 from hand_drake.grasp.object_estimate import ObjectEstimate
-from hand_drake.params.upenn_hand import UPennHandParams
+from hand_drake.grasp.setup import HOOK_PRESHAPE_Q1_RAD, PINCH_PRESHAPE_Q1_RAD
+from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
 from hand_drake.units import CM
 
 SIDE_APPROACH_MODES = ("cylindrical",)
@@ -87,10 +90,6 @@ class HookEntry:
 
 def hook_entry(hand: UPennHandParams = UPennHandParams()) -> HookEntry:
     """The hook's entry (:class:`HookEntry`) for the pre-curled movable fingers."""
-    from hand_drake.grasp.finger_sweep import free_closing_angles, knuckles_H, link2_palmar_normal, link2_palmar_point
-    from hand_drake.grasp.setup import HOOK_PRESHAPE_Q1_RAD
-    from hand_drake.params.upenn_hand import grasp_mode_palm_angle
-
     f = hand.finger
     knuckle, direction = knuckles_H(grasp_mode_palm_angle("hook"), hand)[1]
     q1, q2 = free_closing_angles(HOOK_PRESHAPE_Q1_RAD - f.joint1_open_rad, hand)
@@ -129,9 +128,6 @@ def grasp_centre_x_H(mode: str, hand: UPennHandParams = UPennHandParams()) -> fl
       movable fingers' tips (:func:`hook_entry`);
     * pinch: under the pre-curled movable fingers' joint-2 axes.
     """
-    from hand_drake.grasp.finger_sweep import joint2_point, knuckles_H
-    from hand_drake.params.upenn_hand import grasp_mode_palm_angle
-
     palm = hand.palm
     if mode == "cylindrical":
         return 0.5 * (palm.thumb_joint1_x_m + palm.movable_lobe_x_m + palm.movable_joint1_offset_m)
@@ -141,8 +137,6 @@ def grasp_centre_x_H(mode: str, hand: UPennHandParams = UPennHandParams()) -> fl
     if mode == "hook":
         return hook_entry(hand).start_x_H
     if mode == "pinch":
-        from hand_drake.grasp.setup import PINCH_PRESHAPE_Q1_RAD
-
         knuckle, direction = knuckles_H(0.0, hand)[1]
         return float(knuckle[0] + joint2_point(PINCH_PRESHAPE_Q1_RAD, hand)[0] * direction[0])
     return palm.movable_lobe_x_m
@@ -161,15 +155,10 @@ def depth_reach_target_m(mode: str, behaviour, estimate: ObjectEstimate,
     * lateral pinch: mid-height ``PINCH_ABOVE_JOINT2_M`` above the pre-curled fingers'
       joint-2 axes.
     """
-    from hand_drake.grasp.finger_sweep import fingertip_depth_m, joint2_point, knuckles_H
-    from hand_drake.params.upenn_hand import grasp_mode_palm_angle
-
     half = 0.5 * estimate.height_m
     if behaviour.grip == "hook":
         return hook_entry(hand).top_depth_m
     if behaviour.grip == "lateral_pinch":
-        from hand_drake.grasp.setup import PINCH_PRESHAPE_Q1_RAD
-
         joint2_depth = hand.palm.joint1_height_m + joint2_point(PINCH_PRESHAPE_Q1_RAD, hand)[1]
         return float(joint2_depth - PINCH_ABOVE_JOINT2_M - half)
     centre = np.array([grasp_centre_x_H(mode, hand), 0.0])

@@ -31,7 +31,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from hand_drake.errors import InputError
+from hand_drake.grasp.finger_sweep import knuckles_H
 from hand_drake.params.upenn_hand import FINGERS
+from hand_drake.planar import analyze_sensed_grasp
 
 # Conservative friction coefficient the supervisor assumes (it cannot sense μ).
 ASSUMED_FRICTION = 0.3
@@ -54,9 +57,6 @@ def sensed_closure(setup, obs) -> dict:
 
 
 def _planar_closure(setup, obs) -> dict:
-    from hand_drake.errors import InputError
-    from hand_drake.planar import analyze_sensed_grasp
-
     contacts = obs.finger_contacts
     if not contacts[0].all():
         return _verdict(False, "the thumb does not touch with both links", "eq6")
@@ -168,8 +168,6 @@ HOOK_MAX_TILT_DEG = 45.0
 def _palmar_normal_H(setup, obs, finger: int, link: int) -> np.ndarray:
     """Unit palmar normal (out of the pad) of ``link`` (1 or 2) in H, from the measured
     joint angles and the palm layout."""
-    from hand_drake.grasp.finger_sweep import knuckles_H
-
     _, d = knuckles_H(obs.palm_angle, setup.hand)[finger]
     a = obs.finger_q1[finger] + (obs.finger_q2[finger] if link == 2 else 0.0)
     # In the flexion plane (u along d, v along the palm normal z_H), the palmar normal is

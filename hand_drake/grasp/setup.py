@@ -17,6 +17,7 @@ from hand_drake.control.hand_commands import HandCommand, MotorCommand
 from hand_drake.grasp.object_estimate import ObjectEstimate
 from hand_drake.grasp.observation import Observation
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
+from hand_drake.planar import PlanarHand
 from hand_drake.units import CM, DEG
 
 GRIPS = ("envelop", "fingertip", "hook", "lateral_pinch")
@@ -214,8 +215,6 @@ class GraspSetup:
     @property
     def planar_hand(self):
         """The ch. 5 planar hand matching this hand's cylindrical-mode geometry."""
-        from hand_drake.planar import PlanarHand
-
         palm = self.hand.palm
         return PlanarHand(finger1_joint_x_m=palm.thumb_joint1_x_m,
                           finger2_joint_x_m=palm.movable_lobe_x_m + palm.movable_joint1_offset_m)

@@ -34,14 +34,15 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from hand_drake.control.hand_commands import MOTOR_MODES
+from hand_drake.control.arm_command import ArmCommand
+from hand_drake.grasp.approach import X_EH as default_X_EH
 from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.sequencer import Sequencer, SequencerState
 from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import FINGERS
+from hand_drake.puma.kinematics import flange_pose
 
 STATUS_SIZE = 5
-_SERVO_MODE_CODE = {name: code for code, name in enumerate(MOTOR_MODES)}
 
 
 class _LinkGeometry:
@@ -58,9 +59,6 @@ class Supervisor(LeafSystem):
     def __init__(self, sequencer: Sequencer, plant, hand_model, sensors: dict, *,
                  period_s: float = Rates().supervisor_period_s, X_EH=None):
         super().__init__()
-        from hand_drake.control.arm_command import ArmCommand
-        from hand_drake.grasp.approach import X_EH as default_X_EH
-
         self.sequencer = sequencer
         self.period_s = float(period_s)
         self._X_EH = default_X_EH(hand_model.params) if X_EH is None else np.asarray(X_EH)
@@ -91,7 +89,7 @@ class Supervisor(LeafSystem):
         initial = sequencer.initial_state(ArmCommand.stop())
         self._seq_index = self.DeclareAbstractState(AbstractValue.Make(initial))
         self._arm_index = self.DeclareAbstractState(AbstractValue.Make(initial.arm_command))
-        mode, setpoint = self._servo_vectors(initial)
+        mode, setpoint = initial.hand_command.servo_vectors()
         self._mode_index = self.DeclareDiscreteState(mode)
         self._setpoint_index = self.DeclareDiscreteState(setpoint)
         self._status_index = self.DeclareDiscreteState(np.zeros(STATUS_SIZE))
@@ -123,11 +121,6 @@ class Supervisor(LeafSystem):
                                [(n, s.attachment.X_BK.GetAsMatrix4(), c, s.attachment.body_index) for n, s, c in link2])))
         return geometry
 
-    def _servo_vectors(self, state: SequencerState):
-        mode = np.array([_SERVO_MODE_CODE[m.mode] for m in state.hand_command.motors], dtype=float)
-        setpoint = np.array([m.setpoint for m in state.hand_command.motors], dtype=float)
-        return mode, setpoint
-
     # --- the periodic update --------------------------------------------------------
     def _update(self, context, state):
         seq = context.get_abstract_state(int(self._seq_index)).get_value().clone()
@@ -135,7 +128,7 @@ class Supervisor(LeafSystem):
         self.sequencer.tick(seq, obs)
         state.get_mutable_abstract_state(int(self._seq_index)).set_value(seq)
         state.get_mutable_abstract_state(int(self._arm_index)).set_value(seq.arm_command)
-        mode, setpoint = self._servo_vectors(seq)
+        mode, setpoint = seq.hand_command.servo_vectors()
         state.get_mutable_discrete_state(int(self._mode_index)).set_value(mode)
         state.get_mutable_discrete_state(int(self._setpoint_index)).set_value(setpoint)
         state.get_mutable_discrete_state(int(self._status_index)).set_value(
@@ -148,8 +141,6 @@ class Supervisor(LeafSystem):
         return self._in[name].Eval(context)
 
     def observe(self, context) -> Observation:
-        from hand_drake.puma.kinematics import flange_pose
-
         v = self._value
         arm = v(context, "arm_state")
         q_hand = v(context, "hand_joint_position")

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from hand_drake.errors import InputError
 from hand_drake.hand.upenn_hand_sdf import JOINT_ORDER, MODEL_RELATIVE_PATH
 from hand_drake.params.upenn_hand import FINGERS, UPennHandParams, check_finger, grasp_mode_palm_angle
+from hand_drake.parsing import configure_parser, model_url
 
 MODEL_INSTANCE_NAME = "upenn_hand"
 PALM_JOINTS = ("hand_palm_joint_a", "hand_palm_joint_b")
@@ -139,8 +140,6 @@ def add_upenn_hand(plant, parser=None, parent_frame=None, X_PM=None) -> UPennHan
     """
     from pydrake.math import RigidTransform
     from pydrake.multibody.parsing import Parser
-
-    from hand_drake.parsing import configure_parser, model_url
 
     if plant.is_finalized():
         raise InputError("add_upenn_hand needs a plant that is not finalised yet")

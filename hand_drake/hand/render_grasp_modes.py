@@ -13,7 +13,9 @@ import math
 
 import numpy as np
 
-from hand_drake.params.upenn_hand import GRASP_MODES
+from hand_drake.hand.hand_model import add_upenn_hand, finger_joint_names, set_grasp_mode
+from hand_drake.params.upenn_hand import FINGERS, GRASP_MODES
+from hand_drake.parsing import MODELS_DIR
 from hand_drake.units import DEG
 
 # Finger poses (q1, q2) per mode for the picture; the pinch pre-curls the movable fingers
@@ -68,9 +70,6 @@ def render(mode: str, path):
     from pydrake.geometry import Box, Convex, Cylinder
     from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
     from pydrake.systems.framework import DiagramBuilder
-
-    from hand_drake.hand.hand_model import add_upenn_hand, finger_joint_names, set_grasp_mode
-    from hand_drake.params.upenn_hand import FINGERS
 
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.875e-3), builder)
@@ -128,8 +127,6 @@ def render(mode: str, path):
 
 
 def main() -> int:
-    from hand_drake.parsing import MODELS_DIR
-
     for mode in GRASP_MODES:
         path = MODELS_DIR / "upenn_hand" / f"grasp_{mode}.png"
         render(mode, path)

@@ -26,7 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
+from hand_drake.io import atomic_write_text
 from hand_drake.params.upenn_hand import FINGERS, UPennHandParams
+from hand_drake.parsing import MODELS_DIR
 
 MODEL_RELATIVE_PATH = "upenn_hand/upenn_hand.sdf"
 # Collision meshes of the crowned pads, beside the SDF (which names them relatively).
@@ -374,14 +376,10 @@ def mesh_path(name: str) -> Path:
 
 
 def model_path() -> Path:
-    from hand_drake.parsing import MODELS_DIR
-
     return MODELS_DIR / MODEL_RELATIVE_PATH
 
 
 def main() -> int:
-    from hand_drake.io import atomic_write_text
-
     sdf, meshes = generate_model()
     for name, text in meshes.items():
         print(f"wrote {atomic_write_text(mesh_path(name), text)}")

@@ -17,6 +17,7 @@ import textwrap
 import numpy as np
 
 from hand_drake.io import atomic_write_bytes
+from hand_drake.planar.hand_geometry import PlanarHand
 
 CM_PER_M = 100.0
 _ARROW_MAX_CM = 2.5  # the largest force's arrow
@@ -118,8 +119,6 @@ def _caption(fig, stable, reason, y):
 
 def grasp_figure(result, hand=None, title: str | None = None):
     """A Figs. 17–19 style figure of one :class:`~hand_drake.planar.simulator.GraspResult`."""
-    from hand_drake.planar.hand_geometry import PlanarHand
-
     hand = PlanarHand() if hand is None else hand
     lines = data_lines(result)
     graph_in, caption_in, text_in = 5.0, 0.9, 0.13 * len(lines) + 0.2
@@ -137,8 +136,6 @@ def grasp_figure(result, hand=None, title: str | None = None):
 def plan_figure(plan, hand=None, title: str | None = None):
     """A Figs. 21–22 style figure of a :class:`~hand_drake.planar.planner.PlanResult`: the
     final configuration, the attempts, and (if learned) the outline estimate."""
-    from hand_drake.planar.hand_geometry import PlanarHand
-
     hand = PlanarHand() if hand is None else hand
     last = plan.last
     fig = _new_figure(5.8)

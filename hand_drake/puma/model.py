@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from hand_drake.params.puma560 import BASE_FRAME_NAME, FLANGE_FRAME_NAME
+from hand_drake.parsing import configure_parser, model_url
 from hand_drake.puma.urdf_generator import URDF_RELATIVE_PATH
 
 
@@ -13,8 +14,6 @@ def add_puma560(plant, *, X_WA=None):
     error."""
     from pydrake.math import RigidTransform
     from pydrake.multibody.parsing import Parser
-
-    from hand_drake.parsing import configure_parser, model_url
 
     parser = configure_parser(Parser(plant))
     parser.SetStrictParsing()

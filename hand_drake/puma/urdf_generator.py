@@ -28,8 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hand_drake.params.puma560 import (
-    BASE_FRAME_NAME, FLANGE_FRAME_NAME, LINK_NAMES, PUMA560, WRIST_FRAME_NAME, Puma560Params)
+from hand_drake.io import atomic_write_text
+from hand_drake.params.puma560 import (BASE_FRAME_NAME, FLANGE_FRAME_NAME, LINK_NAMES, PUMA560, WRIST_FRAME_NAME,
+                                       Puma560Params)
 from hand_drake.parsing import MODELS_DIR
 
 URDF_PATH = MODELS_DIR / "puma560" / "puma560.urdf"
@@ -265,8 +266,6 @@ def _nums(values) -> str:
 
 
 def write_urdf(path: Path = URDF_PATH, params: Puma560Params = PUMA560) -> Path:
-    from hand_drake.io import atomic_write_text
-
     return atomic_write_text(path, puma560_urdf(params))
 
 

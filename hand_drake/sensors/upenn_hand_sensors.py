@@ -41,9 +41,11 @@ from __future__ import annotations
 import math
 
 from hand_drake.errors import InputError
+from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import FINGERS, FingerGeometry, check_finger
-from hand_drake.sensors.fingertip_force_torque import ForceTorqueSensorConfig
-from hand_drake.sensors.tactile_array import TactileArrayConfig
+from hand_drake.sensors.attachment import add_sensor
+from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque, ForceTorqueSensorConfig
+from hand_drake.sensors.tactile_array import TactileArray, TactileArrayConfig
 from hand_drake.units import MM
 
 TAXEL_PITCH_M = 2.5 * MM  # App. C: 2.5 mm (0.100 in)
@@ -126,11 +128,6 @@ def add_upenn_hand_sensors(builder, plant, scene_graph, *, model_instance: str |
     ``<system name>.<port>`` (``hand_palm_tactile.normal_force``, ``hand_thumb_tip_ft.force``).
     """
     from pydrake.systems.framework import DiagramBuilder
-
-    from hand_drake.params.rates import Rates
-    from hand_drake.sensors.attachment import add_sensor
-    from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque
-    from hand_drake.sensors.tactile_array import TactileArray
 
     period = Rates().supervisor_period_s if period_s is None else period_s
     sensors = [TactileArray(plant, scene_graph, config, period_s=period)

@@ -25,11 +25,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from hand_drake.control.puma_controller import PumaControllerParams
+from hand_drake.control.trajectories import KinematicState, OnlineTrajectory
 from hand_drake.errors import InputError
 from hand_drake.params.rates import Rates
 from hand_drake.puma.joint_targets import validate_joint_target
 from hand_drake.puma.model import add_puma560
+from hand_drake.puma.named_poses import named_pose
 from hand_drake.station.parts import add_discrete_plant, add_floor, add_puma_controller
+from hand_drake.visualization import add_meshcat_visualizer
 
 # Settling: every joint within this of the target from then on (rad).
 SETTLE_TOLERANCE_RAD = 1e-3
@@ -90,8 +93,6 @@ def build_arm_diagram(*, meshcat=None, controller_params=None, rates: Rates = Ra
 
     visualizer = None
     if meshcat is not None:
-        from hand_drake.visualization import add_meshcat_visualizer
-
         visualizer = add_meshcat_visualizer(builder, scene_graph, meshcat)
     diagram = builder.Build()
     diagram.set_name("puma_arm")
@@ -144,9 +145,6 @@ class ArmMoveResult:
 
 def planned_duration_s(q_initial, q_target, controller_params=None) -> float:
     """Length (s) of the controller's jerk-limited move from rest at ``q_initial``."""
-    from hand_drake.control.puma_controller import PumaControllerParams
-    from hand_drake.control.trajectories import KinematicState, OnlineTrajectory
-
     params = PumaControllerParams() if controller_params is None else controller_params
     trajectory = OnlineTrajectory(params.motion_limits, params.period_s)
     return trajectory.time_to_target(KinematicState.at_rest(q_initial), q_target)
@@ -162,8 +160,6 @@ def run_arm_move(q_target, *, q_initial=None, duration_s: float | None = None, m
     ArmDiagram)``.
     """
     from pydrake.systems.analysis import Simulator
-
-    from hand_drake.puma.named_poses import named_pose
 
     q_target = validate_joint_target(q_target, name="target")
     q_initial = validate_joint_target(named_pose("qz") if q_initial is None else q_initial, name="initial")

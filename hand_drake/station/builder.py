@@ -32,8 +32,26 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hand_drake.control.puma_controller import PumaControllerParams
+from hand_drake.grasp.approach import X_EH
+from hand_drake.grasp.object_estimate import ObjectEstimate
+from hand_drake.grasp.sequencer import Sequencer
+from hand_drake.grasp.setup import GraspSetup
+from hand_drake.grasp.supervisor import Supervisor
+from hand_drake.hand.breakaway_clutch import check_break_torque
+from hand_drake.hand.hand_model import add_upenn_hand, set_default_grasp_mode
+from hand_drake.objects.catalogue import default_object_name, get_object_spec
+from hand_drake.objects.drake_adapter import add_object
+from hand_drake.params.hand_servo import HandServoParams
+from hand_drake.params.puma560 import FLANGE_FRAME_NAME
+from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
+from hand_drake.puma.model import add_puma560
+from hand_drake.puma.named_poses import named_pose
+from hand_drake.sensors.upenn_hand_sensors import add_upenn_hand_sensors
+from hand_drake.station.faults import apply_faults, apply_hand_faults
+from hand_drake.station.hand_systems import add_hand_systems
 from hand_drake.station.parts import add_block, add_discrete_plant, add_floor, add_puma_controller
 from hand_drake.station.scenario import Scenario
+from hand_drake.visualization import add_meshcat_visualizer
 
 # Objects start this far above their support, so that they settle onto it.
 DROP_CLEARANCE_M = 0.0005
@@ -124,11 +142,6 @@ def add_station_plant(builder, scenario: Scenario, spec, mode: str) -> StationPl
     from pydrake.math import RigidTransform, RollPitchYaw
     from pydrake.multibody.plant import CoulombFriction
 
-    from hand_drake.hand.hand_model import add_upenn_hand, set_default_grasp_mode
-    from hand_drake.objects.drake_adapter import add_object
-    from hand_drake.params.puma560 import FLANGE_FRAME_NAME
-    from hand_drake.puma.model import add_puma560
-
     o = scenario.object
     plant, scene_graph = add_discrete_plant(
         builder, time_step_s=scenario.plant.time_step_s,
@@ -180,18 +193,6 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
-    from hand_drake.grasp.supervisor import Supervisor
-    from hand_drake.grasp.approach import X_EH
-    from hand_drake.grasp.sequencer import Sequencer
-    from hand_drake.grasp.setup import GraspSetup
-    from hand_drake.hand.breakaway_clutch import check_break_torque
-    from hand_drake.objects.catalogue import default_object_name, get_object_spec
-    from hand_drake.station.hand_systems import add_hand_systems
-    from hand_drake.params.hand_servo import HandServoParams
-    from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
-    from hand_drake.puma.named_poses import named_pose
-    from hand_drake.sensors.upenn_hand_sensors import add_upenn_hand_sensors
-
     hand_params = UPennHandParams()
     o = scenario.object
     spec = get_object_spec(o.name or default_object_name(scenario.hand.mode), mass_kg=o.mass_kg, friction=o.friction,
@@ -206,8 +207,6 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     physics = add_station_plant(builder, scenario, spec, mode)
     plant, scene_graph, puma, hand = physics.plant, physics.scene_graph, physics.puma, physics.hand
     object_body, X_WO, support_z = physics.object_body, physics.X_WO_initial, physics.support_z
-
-    from hand_drake.station.faults import apply_faults, apply_hand_faults
 
     names = block_names(scenario.rates)
     # Drives, primary sensors and the 1.75 ms servo, with the hand's faults spliced in
@@ -278,8 +277,6 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
 
     visualizer = None
     if meshcat is not None:
-        from hand_drake.visualization import add_meshcat_visualizer
-
         visualizer = add_meshcat_visualizer(
             builder, scene_graph, meshcat,
             show_contacts_plant=plant if scenario.visualization.show_contact_forces else None)
@@ -316,8 +313,6 @@ def _hand_payload(plant, hand):
 def _object_estimate(scenario, spec, support_z):
     """What the supervisor is told (the thesis' "approximate spatial location"): the true
     footprint centre plus the scenario's estimate error, the object's height and radius."""
-    from hand_drake.grasp.object_estimate import ObjectEstimate
-
     o = scenario.object
     e = o.estimate_error_m
     return ObjectEstimate(center_W=(o.xy_m[0] + e[0], o.xy_m[1] + e[1], support_z + e[2]),

@@ -10,6 +10,8 @@ from dataclasses import dataclass
 from typing import Optional
 
 from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.objects.catalogue import OBJECT_NAMES
+from hand_drake.params.upenn_hand import GRASP_MODES
 
 
 def _check_range(name, r, low, high, unit=""):
@@ -35,9 +37,6 @@ class CampaignConfig:
     trial_timeout_s: float = 600.0
 
     def __post_init__(self):
-        from hand_drake.objects.catalogue import OBJECT_NAMES
-        from hand_drake.params.upenn_hand import GRASP_MODES
-
         if not self.objects:
             raise InputError("campaign.objects must name at least one object")
         for name in self.objects:

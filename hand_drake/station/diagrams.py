@@ -20,7 +20,10 @@ import subprocess
 from pathlib import Path
 
 from hand_drake.errors import InputError
+from hand_drake.grasp.program import ABORT, figure_20_program
 from hand_drake.io import atomic_write_text
+from hand_drake.station.builder import build_station
+from hand_drake.station.scenario import Scenario
 
 # Relative to the working directory: run from the repository root to update its diagrams/.
 DIAGRAMS_DIR = Path("diagrams")
@@ -58,9 +61,6 @@ def station_graphviz(scenario=None, max_depth: int | None = 1) -> str:
 
 def station_graphvizes(scenario=None, depths=(1, None)) -> list:
     """:func:`station_graphviz` at each of ``depths``, from one build of the station."""
-    from hand_drake.station.builder import build_station
-    from hand_drake.station.scenario import Scenario
-
     diagram = build_station(scenario or Scenario()).diagram
     return [normalize_graphviz(diagram.GetGraphvizString() if depth is None else
                                diagram.GetGraphvizString(max_depth=depth)) for depth in depths]
@@ -69,8 +69,6 @@ def station_graphvizes(scenario=None, depths=(1, None)) -> list:
 def program_graphviz(program=None) -> str:
     """The grasp program as a flow graph: steps in order, success edges solid, failure
     edges dashed red, ``goto`` edges dotted."""
-    from hand_drake.grasp.program import ABORT, figure_20_program
-
     program = program or figure_20_program()
     lines = ["digraph program {", "rankdir=TB", 'node [shape=box, style="rounded,filled", fillcolor="#eef3fb", '
              'fontname="Helvetica"]', 'end_ok [label="grasp held", shape=oval, fillcolor="#c8ecc8"]',

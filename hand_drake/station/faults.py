@@ -36,6 +36,8 @@ from pydrake.common.value import Value
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import LeafSystem
 
+from hand_drake.params.upenn_hand import MOTORS
+
 PALM_ARRAY = "hand_palm_tactile"
 
 
@@ -131,8 +133,6 @@ def apply_hand_faults(builder, scenario, hand_systems) -> dict:
     inserted systems by fault name; updates ``hand_systems.outputs["motor_position_measured"]``
     to the noisy reading, so that the sub-diagram exports that."""
     from pydrake.systems.primitives import MatrixGain
-
-    from hand_drake.params.upenn_hand import MOTORS
 
     faults = scenario.faults
     added = {}

@@ -15,10 +15,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hand_drake.hand.hand_model import PALM_JOINTS, finger_joint_names
+from hand_drake.hand.hand_model import PALM_JOINTS, add_upenn_hand, finger_joint_names, set_default_grasp_mode
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
+from hand_drake.params.hand_servo import HandServoParams
+from hand_drake.params.rates import Rates
+from hand_drake.station.hand_systems import add_hand_systems
 from hand_drake.station.parts import add_discrete_plant
 from hand_drake.units import CM
+from hand_drake.visualization import add_meshcat_visualizer
 
 
 @dataclass(frozen=True)
@@ -50,11 +54,6 @@ class HandBench:
         from pydrake.systems.analysis import Simulator
         from pydrake.systems.framework import DiagramBuilder
 
-        from hand_drake.hand.hand_model import add_upenn_hand, set_default_grasp_mode
-        from hand_drake.station.hand_systems import add_hand_systems
-        from hand_drake.params.hand_servo import HandServoParams
-        from hand_drake.params.rates import Rates
-
         self.servo_params = servo_params or HandServoParams()
         builder = DiagramBuilder()
         self.plant, self.scene_graph = add_discrete_plant(builder, time_step_s=Rates().plant_time_step_s)
@@ -71,8 +70,6 @@ class HandBench:
         self.visualizer = None
         if meshcat is not None:
             from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
-
-            from hand_drake.visualization import add_meshcat_visualizer
 
             self.visualizer = add_meshcat_visualizer(builder, self.scene_graph, meshcat)
             # Hand contact forces are tens of newtons on an 11.5 cm finger: 1 cm per 10 N.

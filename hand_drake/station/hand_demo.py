@@ -20,13 +20,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from hand_drake.errors import InputError, require_finite_in_range
-from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING, check_break_torque
-from hand_drake.station.hand_bench import HandBench, Peg
+from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING, check_break_torque, max_break_torque_Nm
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
-from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.params.rates import Rates
-from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
+from hand_drake.params.upenn_hand import FINGERS, UPennHandParams, grasp_mode_palm_angle
+from hand_drake.station.hand_bench import HandBench, Peg
 from hand_drake.units import CM, MS
+from hand_drake.visualization import write_static_html
 
 OBJECTS = ("peg", "none")
 
@@ -135,8 +135,6 @@ def run_hand_demo(config: HandDemoConfig | None = None, *, meshcat=None, record_
             self-contained HTML.
         realtime_rate: simulator target real-time rate (0 = as fast as possible).
     """
-    from hand_drake.hand.breakaway_clutch import max_break_torque_Nm
-
     config = (config or HandDemoConfig()).validated()
     rates = Rates()
     names = ("joint_position_measured", "clutch_state", "joint_torque", "tendon_torque_measured",
@@ -166,8 +164,6 @@ def run_hand_demo(config: HandDemoConfig | None = None, *, meshcat=None, record_
     bench.simulator.Initialize()
     bench.advance(config.duration_s)
     if bench.visualizer is not None and record_path is not None:
-        from hand_drake.visualization import write_static_html
-
         write_static_html(bench.visualizer, meshcat, record_path)
 
     model = bench.model

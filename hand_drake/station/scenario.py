@@ -18,9 +18,13 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal, Optional
 
-from hand_drake.station.campaign_ranges import CampaignConfig
 from hand_drake.errors import InputError, require_finite_in_range
+from hand_drake.grasp.program import GraspProgram, Step, figure_20_program
 from hand_drake.params.rates import Rates
+from hand_drake.params.upenn_hand import MOTORS, grasp_mode_palm_angle
+from hand_drake.puma.named_poses import NAMED_POSES
+from hand_drake.station.campaign_ranges import CampaignConfig
+from hand_drake.station.rates import validate_periods
 from hand_drake.station.typed_yaml import from_data, load_yaml_file, to_data
 
 SCENARIOS_DIR = Path(__file__).resolve().parent.parent / "scenarios"
@@ -109,8 +113,6 @@ class HandConfig:
 
     def __post_init__(self):
         if self.mode is not None:
-            from hand_drake.params.upenn_hand import grasp_mode_palm_angle
-
             grasp_mode_palm_angle(self.mode)
 
 
@@ -121,8 +123,6 @@ class ArmConfig:
     initial_pose: str = "qr"
 
     def __post_init__(self):
-        from hand_drake.puma.named_poses import NAMED_POSES
-
         if self.initial_pose not in NAMED_POSES:
             raise InputError(f"arm.initial_pose must be one of {', '.join(NAMED_POSES)}; got {self.initial_pose!r}")
 
@@ -170,8 +170,6 @@ class FaultsConfig:
     knock_duration_s: float = 0.007
 
     def __post_init__(self):
-        from hand_drake.params.upenn_hand import MOTORS
-
         require_finite_in_range("faults.encoder_noise_counts", self.encoder_noise_counts, 0.0, 1000.0, unit="counts")
         require_finite_in_range("faults.motor_torque_fraction", self.motor_torque_fraction, 0.0, 1.0)
         if not self.weak_motors:
@@ -215,8 +213,6 @@ class ProgramConfig:
 
     def grasp_program(self):
         """The :class:`~hand_drake.grasp.program.GraspProgram` these settings describe."""
-        from hand_drake.grasp.program import GraspProgram, Step, figure_20_program
-
         if self.steps is None:
             return figure_20_program(lift_height_m=self.lift_height_m, hold_s=self.hold_s,
                                      max_attempts=self.max_attempts, approach_angle_step_deg=self.approach_angle_step_deg)
@@ -243,8 +239,6 @@ class Scenario:
     campaign: CampaignConfig = field(default_factory=CampaignConfig)
 
     def __post_init__(self):
-        from hand_drake.station.rates import validate_periods
-
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or not 0 <= self.seed < 2**63:
             raise InputError(f"seed must be an integer in [0, 2^63), got {self.seed!r}")
         require_finite_in_range("max_sim_time_s", self.max_sim_time_s, 0.01, 3600.0, unit="s")
