@@ -94,7 +94,8 @@ def build_puma_loop(q_initial, *, payload=None, controller_knows_payload=True, X
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
 
-    from hand_drake.control.puma_controller import PumaController, PumaControllerParams
+    from hand_drake.control.puma_controller import PumaController
+    from hand_drake.control.puma_controller_params import PumaControllerParams
     from hand_drake.puma.model import add_puma560, make_puma_controller_plant
 
     builder = DiagramBuilder()

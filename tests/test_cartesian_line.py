@@ -4,9 +4,9 @@ scan stopping where the line can no longer be followed."""
 
 import numpy as np
 
-from hand_drake.control.cartesian_line import (
-    REACH_RESOLUTION_M, CartesianLine, extend_reach, joint_reference, start_reach)
-from hand_drake.control.puma_controller import DEFAULT_MOTION_LIMITS
+from hand_drake.control.cartesian_line import (REACH_RESOLUTION_M, CartesianLine, extend_reach, joint_reference,
+                                               start_reach)
+from hand_drake.control.puma_controller_params import DEFAULT_MOTION_LIMITS
 from hand_drake.params.puma560 import PUMA560
 from hand_drake.puma.kinematics import flange_pose, tool_jacobian
 from hand_drake.puma.named_poses import named_pose

@@ -6,18 +6,18 @@ import math
 
 import numpy as np
 import pytest
+from puma_loop import PERIOD_S, X_EH, build_puma_loop, hand_payload
 
 from hand_drake.control.arm_command import ArmCommand
-from hand_drake.control.arm_panic import (
-    ARM_AT_REST_RAD_PER_S, ARM_SETTLE_MARGIN_S, ArmPanicLimits, arm_stop_time_bound_s, arm_trip_cause)
-from hand_drake.control.panic import (
-    NOT_TRIPPED_TIME_S, PanicCause, PanicEvent, PanicLatch, panic_cause_from_signal, panic_cause_text, panic_events,
-    panic_side)
-from hand_drake.control.puma_controller import DEFAULT_MOTION_LIMITS, MotionPhase, PumaControllerParams
+from hand_drake.control.arm_panic import (ARM_AT_REST_RAD_PER_S, ARM_SETTLE_MARGIN_S, ArmPanicLimits,
+                                          arm_stop_time_bound_s, arm_trip_cause)
+from hand_drake.control.panic import (NOT_TRIPPED_TIME_S, PanicCause, PanicEvent, PanicLatch, panic_cause_from_signal,
+                                      panic_cause_text, panic_events, panic_side)
+from hand_drake.control.puma_controller import MotionPhase
+from hand_drake.control.puma_controller_params import DEFAULT_MOTION_LIMITS, PumaControllerParams
 from hand_drake.errors import InputError
 from hand_drake.puma.kinematics import flange_pose
 from hand_drake.puma.named_poses import named_pose
-from puma_loop import PERIOD_S, X_EH, build_puma_loop, hand_payload
 
 C = PanicCause
 

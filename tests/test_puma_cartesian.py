@@ -4,15 +4,16 @@ command validation."""
 
 import numpy as np
 import pytest
+from puma_loop import PERIOD_S, STEP_S, X_EH, build_puma_loop, hand_payload
 
-from hand_drake.control.arm_command import (
-    DEFAULT_LINE_MAX_ACCELERATION_M_PER_S2, DEFAULT_LINE_MAX_SPEED_M_PER_S, ArmCommand)
-from hand_drake.control.puma_controller import DEFAULT_MOTION_LIMITS, MotionPhase, PumaController
+from hand_drake.control.arm_command import (DEFAULT_LINE_MAX_ACCELERATION_M_PER_S2, DEFAULT_LINE_MAX_SPEED_M_PER_S,
+                                            ArmCommand)
+from hand_drake.control.puma_controller import MotionPhase, PumaController
+from hand_drake.control.puma_controller_params import DEFAULT_MOTION_LIMITS
 from hand_drake.errors import InputError
 from hand_drake.puma.kinematics import flange_pose, solve_nearest
 from hand_drake.puma.model import make_puma_controller_plant
 from hand_drake.puma.named_poses import named_pose
-from puma_loop import PERIOD_S, STEP_S, X_EH, build_puma_loop, hand_payload
 
 # Stated tolerances of the approach (the brief's): lateral distance of the measured palm
 # from its line, and its orientation error from the start orientation.

@@ -6,13 +6,14 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from hand_drake.control.puma_controller import DEFAULT_MOTION_LIMITS, PumaController, PumaControllerParams
+from hand_drake.control.puma_controller import PumaController
+from hand_drake.control.puma_controller_params import DEFAULT_MOTION_LIMITS, PumaControllerParams
 from hand_drake.control.trajectories import MotionLimits
 from hand_drake.errors import InputError
 from hand_drake.params.rates import Rates
-from hand_drake.station.arm_bench import build_arm_diagram
 from hand_drake.puma.model import make_puma_controller_plant
 from hand_drake.puma.named_poses import named_pose
+from hand_drake.station.arm_bench import build_arm_diagram
 
 PERIOD_S = Rates().puma_controller_period_s
 STEP_S = Rates().plant_time_step_s
@@ -162,7 +163,7 @@ def test_bad_gains_and_limits_are_rejected(overrides, match):
 
 
 def test_design_inertias_are_the_smallest_mass_matrix_diagonal(controller_plant):
-    from hand_drake.control.puma_controller import DESIGN_INERTIA_KG_M2
+    from hand_drake.control.puma_controller_params import DESIGN_INERTIA_KG_M2
 
     context = controller_plant.CreateDefaultContext()
     rng = np.random.default_rng(5)

@@ -1,4 +1,4 @@
-"""Faults (issue 7 item 2): each is wired into the station through the scenario, and a
+"""Faults: each is wired into the station through the scenario, and a
 grasp episode with it survives and reports: no exception, no NaN anywhere in the report, no
 hang (the program finishes before ``max_sim_time_s``), a failure with its reason, and the
 arm at rest afterwards."""

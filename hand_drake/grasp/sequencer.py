@@ -19,7 +19,7 @@ from hand_drake.control.arm_command import ArmCommand
 from hand_drake.control.hand_commands import HandCommand
 from hand_drake.control.panic import panic_cause_text
 from hand_drake.grasp.observation import Observation
-from hand_drake.grasp.primitives import PRIMITIVES, Outcome  # Outcome: also importable from here
+from hand_drake.grasp.primitives import PRIMITIVES
 from hand_drake.grasp.program import ABORT, GraspProgram
 
 # Instant primitives (goto, next_approach, closure, finish) may chain within one tick;

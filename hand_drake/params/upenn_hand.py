@@ -69,7 +69,7 @@ class GearTrain:
 
     @property
     def joint1_ratio(self) -> float:
-        """G1, motor angle / joint-1 angle: (32/24)·(48/1) = 64 (CONTEXT, App. B)."""
+        """G1, motor angle / joint-1 angle: (32/24)·(48/1) = 64 (App. B)."""
         return (self.spur_teeth / self.pinion_teeth) * (self.joint1_wheel_teeth / self.worm_starts)
 
     @property

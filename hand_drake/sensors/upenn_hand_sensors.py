@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import math
 
-from hand_drake.errors import InputError
 from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import FINGERS, FingerGeometry, check_finger
 from hand_drake.sensors.attachment import add_sensor

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hand_drake.control.puma_controller import PumaControllerParams
+from hand_drake.control.puma_controller_params import PumaControllerParams
 from hand_drake.control.trajectories import KinematicState, OnlineTrajectory
 from hand_drake.errors import InputError
 from hand_drake.params.rates import Rates

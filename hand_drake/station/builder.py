@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hand_drake.control.puma_controller import PumaControllerParams
+from hand_drake.control.puma_controller_params import PumaControllerParams
 from hand_drake.grasp.approach import X_EH
 from hand_drake.grasp.object_estimate import ObjectEstimate
 from hand_drake.grasp.sequencer import Sequencer

@@ -10,7 +10,8 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 
-from hand_drake.control.puma_controller import PumaController, PumaControllerParams
+from hand_drake.control.puma_controller import PumaController
+from hand_drake.control.puma_controller_params import PumaControllerParams
 from hand_drake.puma.model import make_puma_controller_plant
 
 # The lab floor: its top face is z = 0 of W (a box rather than a half space, which Drake
