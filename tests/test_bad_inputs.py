@@ -60,7 +60,7 @@ CLI_CASES = [
     ("grasp --approach-angle 400 --no-meshcat", r"--approach-angle must be in \[-180, 180\] deg, got 400 deg"),
     ("grasp --no-meshcat --record {out.png}", r"--record must end in \.html, got"),
     ("grasp --scenario {missing.yaml} --no-meshcat",
-     r"scenario '.*missing\.yaml' is neither a file nor a shipped scenario \(defaults, everything\)"),
+     r"scenario '.*missing\.yaml' is neither a file nor a shipped scenario \(.*\bdefaults, .*\beverything\b.*\)"),
     ("grasp --scenario {malformed.yaml} --no-meshcat", r"scenario file '.*malformed\.yaml' is not valid YAML at line 2"),
     ("grasp --scenario {list.yaml} --no-meshcat", r"must hold a mapping of fields, got list"),
     ("grasp --scenario {rates.yaml} --no-meshcat", r"supervisor_period_s \(10 ms\) must be an integer multiple"),

@@ -28,7 +28,7 @@ from pathlib import Path
 from hand_drake.campaign.sampling import TrialParams
 from hand_drake.episode.runner import run_episode
 from hand_drake.objects.catalogue import CATALOGUE
-from hand_drake.station.scenario import scenario_from_data
+from hand_drake.station.scenario import ObjectConfig, scenario_from_data
 
 # Row columns copied from the episode report (report key -> column). Wall-clock figures
 # go to the timing record instead, so that re-running a campaign with the same seed
@@ -45,7 +45,10 @@ REPORT_COLUMNS = {
     "max_contact_force_N": "max_contact_force_N",
     "sim_time_s": "sim_time_s",
 }
-ROW_FIELDS = tuple(TrialParams.__dataclass_fields__) + ("status",) + tuple(REPORT_COLUMNS.values())
+# The object's pose in W as the trial placed it (the scenario's object.xy_m and yaw_deg
+# plus the sampled offsets), so that a success map can be drawn from the rows alone.
+POSE_COLUMNS = ("object_x_m", "object_y_m", "object_yaw_deg")
+ROW_FIELDS = tuple(TrialParams.__dataclass_fields__) + POSE_COLUMNS + ("status",) + tuple(REPORT_COLUMNS.values())
 # Wall-clock seconds: the episode's simulation, its build, and the whole trial process
 # (interpreter start, imports, build, simulation) as the campaign saw it.
 TIMING_FIELDS = ("trial", "wall_time_s", "build_time_s", "realtime_factor", "process_wall_s")
@@ -55,17 +58,35 @@ _RUNNING = set()
 _RUNNING_LOCK = threading.Lock()
 
 
+def object_pose(scenario_data: dict, params: TrialParams) -> tuple:
+    """``(x_m, y_m, yaw_deg)``: where the trial puts the object in W, the scenario's
+    ``object.xy_m`` and ``yaw_deg`` plus the sampled offsets."""
+    obj = scenario_data.get("object") or {}
+    base = ObjectConfig()
+    base_xy = obj.get("xy_m") or base.xy_m
+    yaw = obj.get("yaw_deg")
+    return (float(base_xy[0]) + params.x_offset_m, float(base_xy[1]) + params.y_offset_m,
+            float(base.yaw_deg if yaw is None else yaw) + params.yaw_deg)
+
+
+def _pose_columns(scenario_data: dict, params: TrialParams) -> dict:
+    try:
+        return dict(zip(POSE_COLUMNS, object_pose(scenario_data, params)))
+    except (TypeError, ValueError, IndexError):  # a malformed object section: the trial's error says why
+        return dict.fromkeys(POSE_COLUMNS)
+
+
 def scenario_for_trial(scenario_data: dict, params: TrialParams):
     """The scenario of one trial: the campaign scenario with the sampled values applied
     (InputError when the scenario refuses one)."""
     data = json.loads(json.dumps(scenario_data))
     data["seed"] = params.seed
     data.pop("campaign", None)
+    x, y, yaw = object_pose(scenario_data, params)
     obj = data.setdefault("object", {})
-    base_xy = obj.get("xy_m", [0.60, 0.0])
     obj["name"] = params.object
-    obj["xy_m"] = [base_xy[0] + params.x_offset_m, base_xy[1] + params.y_offset_m]
-    obj["yaw_deg"] = float(obj.get("yaw_deg", 0.0)) + params.yaw_deg
+    obj["xy_m"] = [x, y]
+    obj["yaw_deg"] = yaw
     if params.mass_kg is not None:
         obj["mass_kg"] = params.mass_kg
     if params.friction is not None:
@@ -92,6 +113,7 @@ def _expected_mode(scenario_data: dict, params: TrialParams) -> str:
 def failed_row(scenario_data: dict, params: TrialParams, status: str, reason: str) -> dict:
     """The row of a trial that did not produce a report."""
     row = params.as_dict()
+    row.update(_pose_columns(scenario_data, params))
     row["status"] = status
     for column in REPORT_COLUMNS.values():
         row[column] = None
@@ -101,8 +123,9 @@ def failed_row(scenario_data: dict, params: TrialParams, status: str, reason: st
     return row
 
 
-def report_row(params: TrialParams, report: dict) -> dict:
+def report_row(scenario_data: dict, params: TrialParams, report: dict) -> dict:
     row = params.as_dict()
+    row.update(_pose_columns(scenario_data, params))
     row["status"] = "ok"
     for key, column in REPORT_COLUMNS.items():
         row[column] = report.get(key)
@@ -144,7 +167,7 @@ def run_trial_in_process(scenario_data: dict, params: TrialParams) -> dict:
     if bad:
         return {"row": failed_row(scenario_data, params, "nan", f"non-finite report values: {', '.join(bad)}"),
                 "timing": _timing(params, report)}
-    return {"row": report_row(params, report), "timing": _timing(params, report)}
+    return {"row": report_row(scenario_data, params, report), "timing": _timing(params, report)}
 
 
 def _child_environment() -> dict:

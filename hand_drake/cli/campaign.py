@@ -7,7 +7,8 @@ Each trial is a whole grasp episode in its own process. Writes ``--out`` (CSV, o
 trial: parameters, seed, status, success, failure reason, report numbers), next to it
 ``<stem>.timing.csv`` (wall-clock times), ``<stem>.summary.json`` (success by mode and
 object) and the summary plot (``--summary``, default ``<stem>.summary.png``), and
-``<out>.meta.json`` (what ``--resume`` checks).
+``<out>.meta.json`` (what ``--resume`` checks). When the campaign samples the object's x
+or y, ``<stem>.map.png`` shows every trial's outcome where the object stood on the table.
 
 Exit status: 0 when every trial has a row (whether or not it grasped); 130 when
 interrupted (Ctrl-C: the finished rows are kept; ``--resume`` continues); 2 on bad input
@@ -89,6 +90,14 @@ def summary_paths(out):
     return out.with_name(out.stem + ".summary.json"), out.with_name(out.stem + ".summary.png")
 
 
+def map_path(out):
+    """The success map beside ``out``: ``<stem>.map.png``."""
+    from pathlib import Path
+
+    out = Path(out)
+    return out.with_name(out.stem + ".map.png")
+
+
 def run(args) -> int:
     from hand_drake.campaign.runner import MAX_TRIALS, MAX_WORKERS
     from hand_drake.station.scenario import load_scenario
@@ -105,7 +114,8 @@ def run(args) -> int:
     scenario = load_scenario(args.scenario)
 
     from hand_drake.campaign.runner import run_campaign, timing_path
-    from hand_drake.campaign.summary import plot_summary, summarize, write_summary_json
+    from hand_drake.campaign.summary import (plot_success_map, plot_summary, sampled_region, summarize,
+                                             varies_position, write_summary_json)
     try:
         result = run_campaign(to_data(scenario), scenario.campaign, num_trials=num_trials, seed=seed, out_path=out,
                               workers=workers, dask_address=dask_address, resume=args.resume,
@@ -116,6 +126,13 @@ def run(args) -> int:
     summary.update(seed=seed, scenario=scenario.name)
     write_summary_json(summary, summary_json)
     plot_summary(summary, plot)
+    written = [str(out) + " (rows)", str(summary_json), str(plot)]
+    if varies_position(scenario.campaign):
+        written.append(str(plot_success_map(result.rows, map_path(out), table=scenario.table,
+                                            region=sampled_region(scenario),
+                                            title=f"{scenario.name}: {summary['successes']}/{summary['trials']} "
+                                                  f"grasps succeeded{'' if summary['complete'] else ' (interrupted)'}"
+                                                  "; tick: object yaw")))
     where = f"Dask at {dask_address}" if dask_address else f"{workers} worker{'s' if workers > 1 else ''}"
     if result.interrupted:
         print(f"hand-drake campaign: interrupted after {len(result.rows)} of {num_trials} trials; their rows are "
@@ -126,5 +143,5 @@ def run(args) -> int:
           f"{result.skipped} resumed): {summary['successes']} succeeded ({rate:.1f} %)")
     for kind, count in summary["failures"].items():
         print(f"  {count:5d} × {kind}")
-    print(f"  wrote {out} (rows), {summary_json}, {plot}; wall-clock timings in {timing_path(out)}")
+    print(f"  wrote {', '.join(written)}; wall-clock timings in {timing_path(out)}")
     return 0
