@@ -9,7 +9,7 @@ import pytest
 
 import hand_drake.campaign.summary as summary
 from hand_drake.campaign.summary import (failure_group, map_groups, map_points, plot_success_map, sampled_region,
-                                         varies_position)
+                                         summarize, varies_position)
 from hand_drake.campaign.trial import ROW_FIELDS
 from hand_drake.station.campaign_ranges import CampaignConfig
 from hand_drake.station.scenario import TableConfig, load_scenario
@@ -119,6 +119,12 @@ def test_the_map_reads_rows_as_the_csv_gives_them():
     points = map_points(ROWS + [dict(_row(9, 0.6, 0.0, 0.0, True), object_x_m="")])  # no position: left out
     assert [p.trial for p in points] == list(range(len(ROWS)))
     assert list(map_groups(points)) == ["success", "reach failed", "panic line tripped", "trial error"]
+
+
+def test_the_summary_counts_failures_by_the_maps_groups():
+    s = summarize(ROWS)
+    assert s["failure_groups"] == {"reach failed": 2, "panic line tripped": 1, "trial error": 1}
+    assert sum(s["failures"].values()) == 4
 
 
 def test_which_campaigns_vary_the_position():

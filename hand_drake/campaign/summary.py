@@ -30,10 +30,11 @@ def failure_kind(reason: str) -> str:
 
 def summarize(rows: list, *, trials_planned: int | None = None) -> dict:
     """``{"trials", "trials_planned", "complete", "successes", "success_rate", "status",
-    "by_mode_object": [...], "failures": {kind: count}}`` of campaign rows (dicts, as
-    read from the CSV or as produced by the trials)."""
+    "by_mode_object": [...], "failures": {kind: count}, "failure_groups": {group: count}}``
+    of campaign rows (dicts, as read from the CSV or as produced by the trials);
+    ``failure_groups`` counts the failures by the success map's groups (:func:`failure_group`)."""
     groups = defaultdict(lambda: [0, 0])
-    failures, status = Counter(), Counter()
+    failures, groups_of_failures, status = Counter(), Counter(), Counter()
     for r in rows:
         key = (r.get("grasp_mode") or "default", r["object"])
         groups[key][0] += 1
@@ -42,6 +43,7 @@ def summarize(rows: list, *, trials_planned: int | None = None) -> dict:
             groups[key][1] += 1
         else:
             failures[failure_kind(r.get("failure_reason"))] += 1
+            groups_of_failures[failure_group(r.get("failure_reason"), r.get("status") or "ok")] += 1
     total = len(rows)
     ok = sum(s for _, s in groups.values())
     planned = total if trials_planned is None else trials_planned
@@ -57,6 +59,7 @@ def summarize(rows: list, *, trials_planned: int | None = None) -> dict:
             for (m, o), (n, s) in sorted(groups.items())
         ],
         "failures": dict(sorted(failures.items(), key=lambda kv: (-kv[1], kv[0]))),
+        "failure_groups": dict(sorted(groups_of_failures.items(), key=lambda kv: (-kv[1], kv[0]))),
     }
 
 
