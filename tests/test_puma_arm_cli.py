@@ -1,6 +1,7 @@
 """``hand-drake arm``: the README's main command, and bad input."""
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -45,7 +46,7 @@ def test_joint_vector_target_in_process(tmp_path, capsys):
     assert main(["arm", "--joints-deg", "10,60,-120,0,30,0", "--no-meshcat", "--report", str(report)]) == 0
     data = json.loads(report.read_text())
     assert data["target_name"] is None
-    assert data["q_target_rad"][1] == pytest.approx(1.0471975511965976)
+    assert data["q_target_rad"][1] == pytest.approx(math.radians(60.0))
     assert data["max_final_joint_error_rad"] < 1e-5
     assert "10,60,-120,0,30,0" in capsys.readouterr().out
 
