@@ -157,7 +157,7 @@ def test_tendon_torque_follows_eq_1_after_breakaway():
         samples = run(bench, 0.06)
         expected = G2 * (motor_torque - tau_break / G1)
         assert samples[-1]["clutch"] == SLIPPING
-        assert samples[-1]["tendon"] == pytest.approx(expected, rel=0.007)  # the README's 0.6 %
+        assert samples[-1]["tendon"] == pytest.approx(expected, rel=0.007)  # the README's 0.7 %
         tau1 = samples[-1]["tau"][0]
         assert tau1 > tau_break
         contacts = bench.contact_moment("hand_thumb", "hand_thumb_joint_1")
