@@ -33,6 +33,16 @@ INPUT_FILES = {
     "contacts_zero.json": '{"contacts": [{"p": [0, 0], "n": [0, 0]}]}',
     "polygon.txt": "0,0\n1,0\n0,1\n",
     "not_a_dir": "a file, not a directory\n",
+    # A tetrahedron with one face missing: not closed.
+    "open.obj": "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 2 3 4\n",
+    "user_shadow.yaml": "objects:\n  cylinder:\n    parts: [{kind: sphere, size_m: [0.04], density_kg_per_m3: 300}]\n",
+    "user_open_mesh.yaml": "objects:\n  jar:\n    parts: [{kind: mesh, path: open.obj, density_kg_per_m3: 300}]\n",
+    "user_part.yaml": "objects:\n  jar:\n    parts: [{kind: box, size_m: [0.05, 0.05], density_kg_per_m3: 300}]\n",
+    "user_ok.yaml": "objects:\n  jar:\n    parts: [{kind: cylinder, size_m: [0.04, 0.1], density_kg_per_m3: 300}]\n",
+    "user_campaign.yaml": "objects:\n  jar:\n    parts: [{kind: cylinder, size_m: [0.04, 0.1], density_kg_per_m3: 300}]\n"
+                          "campaign: {objects: [jar, can]}\n",
+    "user_off_table.yaml": "objects:\n  jar:\n    parts: [{kind: cylinder, size_m: [0.04, 0.1], "
+                           "density_kg_per_m3: 300}]\nobject: {name: jar, xy_m: [0.62, 0.38]}\n",
 }
 
 # (subcommand and arguments, regex the one stderr line must match). "{x}" is a path in
@@ -60,7 +70,17 @@ CLI_CASES = [
     ("grasp --approach-angle 400 --no-meshcat", r"--approach-angle must be in \[-180, 180\] deg, got 400 deg"),
     ("grasp --no-meshcat --record {out.png}", r"--record must end in \.html, got"),
     ("grasp --scenario {missing.yaml} --no-meshcat",
-     r"scenario '.*missing\.yaml' is neither a file nor a shipped scenario \(defaults, everything\)"),
+     r"scenario '.*missing\.yaml' is neither a file nor a shipped scenario \(defaults, everything, user_objects\)"),
+    ("grasp --scenario {user_shadow.yaml} --no-meshcat --report {out.json}",
+     r"objects\.cylinder: 'cylinder' is a catalogue object's name; give your object another name"),
+    ("grasp --scenario {user_open_mesh.yaml} --no-meshcat --report {out.json}",
+     r"scenario\.objects\.jar\.parts\[0\]\.path '.*open\.obj' is not a closed \(watertight\) mesh"),
+    ("grasp --scenario {user_part.yaml} --no-meshcat",
+     r"scenario\.objects\.jar\.parts\[0\]: size_m must have 3 entries for a box \(full x, y, z\), got 2"),
+    ("grasp --scenario {user_off_table.yaml} --no-meshcat --report {out.json}",
+     r"scenario\.object\.xy_m: jar's footprint \(radius 4\.0 cm about \(0\.62, 0\.38\) m\) is not on the table top"),
+    ("grasp --scenario {user_ok.yaml} --object vase --no-meshcat --report {out.json}",
+     r"object must be one of box, cylinder, .*, egg, jar; got 'vase'"),
     ("grasp --scenario {malformed.yaml} --no-meshcat", r"scenario file '.*malformed\.yaml' is not valid YAML at line 2"),
     ("grasp --scenario {list.yaml} --no-meshcat", r"must hold a mapping of fields, got list"),
     ("grasp --scenario {rates.yaml} --no-meshcat", r"supervisor_period_s \(10 ms\) must be an integer multiple"),
@@ -89,6 +109,11 @@ CLI_CASES = [
     ("campaign --trials 2 --out {c.csv} --scenario {campaign_range.yaml}",
      r"campaign\.mass_kg must be \[low, high\] with low <= high, got \[0\.4, 0\.1\]"),
     ("campaign --trials 2 --out {c.csv} --seed -1", r"--seed must be an integer in \[0, 9223372036854775807\], got -1"),
+    ("campaign --trials 2 --out {c.csv} --scenario {user_campaign.yaml}",
+     r"campaign\.objects: 'can' is not one of box, cylinder, .*, egg, jar"),
+    ("objects --scenario {missing.yaml}", r"scenario '.*missing\.yaml' is neither a file nor a shipped scenario"),
+    ("objects --scenario {user_part.yaml}", r"scenario\.objects\.jar\.parts\[0\]: size_m must have 3 entries"),
+    ("objects --colour red", r"unrecognized arguments: --colour red"),
     ("diagrams --out {not_a_dir}", r"--out '.*not_a_dir' is not a directory"),
     ("diagrams --colour red", r"unrecognized arguments: --colour red"),
 ]
@@ -118,7 +143,7 @@ def inputs(tmp_path):
 
 def test_the_catalogue_is_at_least_thirty_inputs_across_every_subcommand():
     subcommands = {case.split()[0] for case, _ in CLI_CASES}
-    assert subcommands == {"arm", "hand", "grasp", "planar", "closure", "campaign", "diagrams"}
+    assert subcommands == {"arm", "hand", "grasp", "planar", "closure", "campaign", "diagrams", "objects"}
     assert len(CLI_CASES) + len(SCENARIO_CASES) + len(API_CASES) >= 30
 
 

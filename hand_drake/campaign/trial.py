@@ -27,7 +27,8 @@ from pathlib import Path
 
 from hand_drake.campaign.sampling import TrialParams
 from hand_drake.episode.runner import run_episode
-from hand_drake.objects.catalogue import CATALOGUE
+from hand_drake.errors import InputError
+from hand_drake.objects.catalogue import get_object_spec
 from hand_drake.station.scenario import scenario_from_data
 
 # Row columns copied from the episode report (report key -> column). Wall-clock figures
@@ -85,8 +86,11 @@ def _expected_mode(scenario_data: dict, params: TrialParams) -> str:
     mode = (scenario_data.get("hand") or {}).get("mode")
     if mode:
         return mode
-    spec = CATALOGUE.get(params.object)
-    return spec.default_mode if spec is not None else ""
+    base = {k: v for k, v in scenario_data.items() if k != "campaign"}
+    try:
+        return get_object_spec(params.object, extra=scenario_from_data(base).user_objects).default_mode
+    except InputError:  # not a name the scenario knows: the row's reason says so
+        return ""
 
 
 def failed_row(scenario_data: dict, params: TrialParams, status: str, reason: str) -> dict:

@@ -22,6 +22,7 @@ SUBCOMMANDS = {
     "planar": "chapter-5 planar grasp analysis of a polygon",
     "closure": "form/force closure test of planar contacts",
     "campaign": "run many grasp trials (locally or on Dask)",
+    "objects": "list the objects that can be grasped (the catalogue's and a scenario's own)",
     "diagrams": "render the station diagrams into diagrams/",
 }
 

@@ -17,7 +17,8 @@ from hand_drake.io import check_output_path, write_json_report
 def add_arguments(parser):
     parser.add_argument("--scenario", default="defaults",
                         help="shipped scenario name (defaults, everything) or a YAML file")
-    parser.add_argument("--object", help="object to grasp (see hand_drake.objects.catalogue; default: the mode's own object)")
+    parser.add_argument("--object", help="object to grasp: a catalogue object or one of the scenario's own (hand-drake objects "
+                             "lists them; default: the mode's own object)")
     parser.add_argument("--mode", help="grasp mode: pinch, cylindrical, spherical, tip, hook")
     parser.add_argument("--break-torque", type=str, metavar="N·m", help="breakaway torque τ_break")
     parser.add_argument("--approach-angle", type=str, metavar="DEG", help="first approach angle")
@@ -73,12 +74,9 @@ def scenario_from_args(args):
 
 def _check_object(scenario):
     """Validates the object and mode choices before any simulation starts."""
-    from hand_drake.objects.catalogue import default_object_name, get_object_spec
     from hand_drake.params.upenn_hand import grasp_mode_palm_angle
 
-    o = scenario.object
-    get_object_spec(o.name or default_object_name(scenario.hand.mode), mass_kg=o.mass_kg, friction=o.friction,
-                    force_overweight=o.force_overweight)
+    scenario.object_spec()
     if scenario.hand.mode is not None:
         grasp_mode_palm_angle(scenario.hand.mode)
     if scenario.hand.break_torque_Nm is not None:

@@ -1,5 +1,9 @@
 """The shipped objects (:data:`CATALOGUE`), the object each grasp mode grasps by default,
-and the look-up with mass and friction overrides (:func:`get_object_spec`)."""
+and the one look-up, with mass and friction overrides (:func:`get_object_spec`).
+
+A scenario may define its own objects (its ``objects:`` section); they extend the
+catalogue for that scenario only, passed to the look-up as ``extra`` (name →
+:class:`~hand_drake.objects.spec.ObjectSpec`) and never shadowing a catalogue name."""
 
 from __future__ import annotations
 
@@ -141,16 +145,33 @@ def default_object_name(mode: str | None) -> str:
     return MODE_DEFAULT_OBJECT[mode]
 
 
-def get_object_spec(name: str, *, mass_kg=None, friction=None, force_overweight: bool = False) -> ObjectSpec:
-    """The catalogue object ``name`` with optional mass and friction overrides.
+def check_extra_objects(extra) -> None:
+    """InputError when a user object (``extra``: name → ObjectSpec) shadows a catalogue name."""
+    for name in extra or {}:
+        if name in CATALOGUE:
+            raise InputError(f"objects.{name}: {name!r} is a catalogue object's name; give your object another name "
+                             f"(catalogue: {', '.join(OBJECT_NAMES)})")
 
-    Raises InputError for an unknown name, a non-positive mass or friction, or a mass
-    over the payload limit (unless ``force_overweight``).
+
+def object_names(extra=None) -> tuple:
+    """Every object name that can be grasped: the catalogue's, then ``extra``'s."""
+    check_extra_objects(extra)
+    return OBJECT_NAMES + tuple(extra or {})
+
+
+def get_object_spec(name: str, *, mass_kg=None, friction=None, force_overweight: bool = False,
+                    extra=None) -> ObjectSpec:
+    """The object ``name`` (from the catalogue or ``extra``, a scenario's own objects:
+    name → ObjectSpec) with optional mass and friction overrides.
+
+    Raises InputError for an unknown name, a user object shadowing a catalogue name, a
+    non-positive mass or friction, or a mass over the payload limit (unless
+    ``force_overweight``).
     """
-    try:
-        spec = CATALOGUE[name]
-    except KeyError:
-        raise InputError(f"object must be one of {', '.join(OBJECT_NAMES)}; got {name!r}") from None
+    names = object_names(extra)
+    spec = CATALOGUE.get(name) or (extra or {}).get(name)
+    if spec is None:
+        raise InputError(f"object must be one of {', '.join(names)}; got {name!r}")
     if mass_kg is not None:
         spec = replace(spec, mass_override_kg=require_finite_in_range("object mass_kg", mass_kg, 1.0 * G, 50.0, unit="kg"))
     if friction is not None:

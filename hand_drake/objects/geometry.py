@@ -1,6 +1,6 @@
-"""Geometry of an object's parts (extents about the centre of mass) and of the polygons
-that prism parts extrude: area and area moments, convexity, triangulation, and the
-Wavefront OBJ text of a convex prism."""
+"""Geometry of an object's parts (extents about the centre of mass, bounding boxes) and of
+the polygons that prism parts extrude: area and area moments, convexity, simplicity,
+triangulation, and the Wavefront OBJ text of a convex prism."""
 
 from __future__ import annotations
 
@@ -32,6 +32,42 @@ def part_z_extent(p) -> float:
     if p.kind == "ellipsoid":
         R = Rotation.from_euler("xyz", p.rpy_rad).as_matrix()
         return float(math.sqrt(sum((R[2, i] * s[i]) ** 2 for i in range(3))))
+    if p.kind == "mesh":
+        return float(np.max(np.abs(_mesh_points(p)[:, 2])))
+    raise InputError(f"unknown part kind {p.kind!r}")
+
+
+def _mesh_points(p) -> np.ndarray:
+    """A mesh part's vertices about its own origin, in O's axes (n × 3), m."""
+    R = Rotation.from_euler("xyz", p.rpy_rad).as_matrix()
+    return np.array(p.mesh.vertices_m, dtype=float) @ R.T
+
+
+def part_axis_extents(p):
+    """(low, high): the corners of part ``p``'s axis-aligned bounding box about its own
+    origin, in O's axes, m."""
+    R = Rotation.from_euler("xyz", p.rpy_rad).as_matrix()
+    s = p.size_m
+    if p.kind == "box":
+        half = np.abs(R) @ (np.array(s) / 2.0)
+        return -half, half
+    if p.kind == "cylinder":
+        axis = R[:, 2]
+        half = np.abs(axis) * s[1] / 2.0 + s[0] * np.sqrt(np.clip(1.0 - axis ** 2, 0.0, None))
+        return -half, half
+    if p.kind == "sphere":
+        return -np.full(3, s[0]), np.full(3, s[0])
+    if p.kind == "ellipsoid":
+        half = np.sqrt((R ** 2) @ np.array(s, dtype=float) ** 2)
+        return -half, half
+    if p.kind == "prism":
+        v = np.array(p.vertices_m, dtype=float)
+        low = np.array([v[:, 0].min(), v[:, 1].min(), -s[0] / 2.0])
+        high = np.array([v[:, 0].max(), v[:, 1].max(), s[0] / 2.0])
+        return low, high
+    if p.kind == "mesh":
+        points = _mesh_points(p)
+        return points.min(axis=0), points.max(axis=0)
     raise InputError(f"unknown part kind {p.kind!r}")
 
 
@@ -52,6 +88,8 @@ def part_horizontal_radius(p, com: np.ndarray) -> float:
         return float(np.linalg.norm(np.array(p.xyz_m[:2]) - com[:2]) + max(s))
     elif p.kind == "prism":
         points = np.array([[x, y, 0.0] for x, y in p.vertices_m])
+    elif p.kind == "mesh":
+        points = _mesh_points(p)
     else:
         raise InputError(f"unknown part kind {p.kind!r}")
     xy = points[:, :2] + np.array(p.xyz_m[:2]) - com[:2]
@@ -59,10 +97,14 @@ def part_horizontal_radius(p, com: np.ndarray) -> float:
 
 
 def part_lowest_z(p) -> float:
+    if p.kind == "mesh":
+        return p.xyz_m[2] + float(np.min(_mesh_points(p)[:, 2]))
     return p.xyz_m[2] - part_z_extent(p)
 
 
 def part_highest_z(p) -> float:
+    if p.kind == "mesh":
+        return p.xyz_m[2] + float(np.max(_mesh_points(p)[:, 2]))
     return p.xyz_m[2] + part_z_extent(p)
 
 
@@ -81,6 +123,38 @@ def polygon_second_moments(v: np.ndarray):
     jy = np.sum((v[:, 0] ** 2 + v[:, 0] * w[:, 0] + w[:, 0] ** 2) * cross) / 12.0
     jxy = np.sum((v[:, 0] * w[:, 1] + 2 * v[:, 0] * v[:, 1] + 2 * w[:, 0] * w[:, 1] + w[:, 0] * v[:, 1]) * cross) / 24.0
     return float(jx), float(jy), float(jxy)
+
+
+def polygon_centroid(v: np.ndarray) -> np.ndarray:
+    """Area centroid of the polygon ``v`` (n × 2, either orientation), m."""
+    w = np.roll(v, -1, axis=0)
+    cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
+    return np.array([np.sum((v[:, 0] + w[:, 0]) * cross), np.sum((v[:, 1] + w[:, 1]) * cross)]) / (3.0 * np.sum(cross))
+
+
+def polygon_is_simple(v: np.ndarray) -> bool:
+    """True when no two non-adjacent edges of the closed polygon ``v`` meet."""
+    n = len(v)
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    def meet(a, b, c, d):
+        d1, d2, d3, d4 = cross(c, d, a), cross(c, d, b), cross(a, b, c), cross(a, b, d)
+        if ((d1 > 0) != (d2 > 0)) and ((d3 > 0) != (d4 > 0)) and 0 not in (d1, d2, d3, d4):
+            return True
+        def on(p, q, r):  # r collinear with p-q and inside its box
+            return (cross(p, q, r) == 0 and min(p[0], q[0]) <= r[0] <= max(p[0], q[0])
+                    and min(p[1], q[1]) <= r[1] <= max(p[1], q[1]))
+        return on(c, d, a) or on(c, d, b) or on(a, b, c) or on(a, b, d)
+
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                continue
+            if meet(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]):
+                return False
+    return True
 
 
 def _is_convex(v: np.ndarray) -> bool:

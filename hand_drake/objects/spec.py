@@ -13,19 +13,39 @@ from dataclasses import dataclass
 import numpy as np
 
 from hand_drake.errors import InputError
-from hand_drake.objects.geometry import part_highest_z, part_horizontal_radius, part_lowest_z, polygon_area
+from hand_drake.objects.geometry import (
+    part_axis_extents, part_highest_z, part_horizontal_radius, part_lowest_z, polygon_area)
 from hand_drake.units import CM
+
+
+PART_KINDS = ("box", "cylinder", "sphere", "ellipsoid", "prism", "mesh")
+
+
+@dataclass(frozen=True)
+class MeshProperties:
+    """What a closed triangle mesh (an OBJ file, scaled) contributes to an object, in the
+    part's frame P, which sits at the mesh's centroid with the file's axes: its volume
+    (m³), its unit inertia about the centroid (m², per kg: a 3 × 3 nested tuple), its
+    vertices (m, in P) and where the file's origin lies in P (m). Computed from the file
+    by :func:`hand_drake.objects.mesh.mesh_properties`."""
+
+    volume_m3: float
+    unit_inertia_m2: tuple
+    vertices_m: tuple
+    p_PF_m: tuple
 
 
 @dataclass(frozen=True)
 class Part:
-    """One piece of an object: ``kind`` ∈ box, cylinder, sphere, ellipsoid, prism, with its
-    ``size_m`` (box: full x, y, z; cylinder: radius, length along z; sphere: radius;
-    ellipsoid: semi-axes a, b, c; prism: height along z) and its pose in O (``xyz_m``,
-    ``rpy_rad``) before the composite COM is moved to O. A prism is the polygon
-    ``vertices_m`` (counter-clockwise, in the part's x-y plane, centroid at the origin)
-    extruded symmetrically along z; a non-convex one collides as the convex prisms of its
-    triangulation."""
+    """One piece of an object: ``kind`` ∈ box, cylinder, sphere, ellipsoid, prism, mesh,
+    with its ``size_m`` (box: full x, y, z; cylinder: radius, length along z; sphere:
+    radius; ellipsoid: semi-axes a, b, c; prism: height along z; mesh: none) and its pose
+    in O (``xyz_m``, ``rpy_rad``) before the composite COM is moved to O. A prism is the
+    polygon ``vertices_m`` (counter-clockwise, in the part's x-y plane, centroid at the
+    origin) extruded symmetrically along z; a non-convex one collides as the convex prisms
+    of its triangulation. A mesh is the closed OBJ file ``path`` scaled by ``scale``, with
+    its frame at the mesh's centroid (``mesh``: its volume, inertia and vertices); it
+    collides as its convex hull."""
 
     kind: str
     size_m: tuple
@@ -33,6 +53,9 @@ class Part:
     xyz_m: tuple = (0.0, 0.0, 0.0)
     rpy_rad: tuple = (0.0, 0.0, 0.0)
     vertices_m: tuple = ()
+    path: str = ""
+    scale: float = 1.0
+    mesh: MeshProperties | None = None
 
     def volume_m3(self) -> float:
         s = self.size_m
@@ -46,7 +69,9 @@ class Part:
             return 4.0 / 3.0 * math.pi * s[0] * s[1] * s[2]
         if self.kind == "prism":
             return polygon_area(np.array(self.vertices_m)) * s[0]
-        raise InputError(f"part kind must be box, cylinder, sphere, ellipsoid or prism, got {self.kind!r}")
+        if self.kind == "mesh":
+            return self.mesh.volume_m3
+        raise InputError(f"part kind must be one of {', '.join(PART_KINDS)}, got {self.kind!r}")
 
 
 @dataclass(frozen=True)
@@ -135,3 +160,11 @@ class ObjectSpec:
         """Largest horizontal distance of the object's surface from O (resting), m."""
         com = self.center_of_mass_in_parts_frame()
         return max(part_horizontal_radius(p, com) for p in self.parts)
+
+    @property
+    def bounding_box_m(self) -> tuple:
+        """Full x, y, z sizes of the object's axis-aligned bounding box, resting, m."""
+        lows, highs = zip(*(part_axis_extents(p) for p in self.parts))
+        low = np.min([np.array(p.xyz_m) + lo for p, lo in zip(self.parts, lows)], axis=0)
+        high = np.max([np.array(p.xyz_m) + hi for p, hi in zip(self.parts, highs)], axis=0)
+        return tuple(float(x) for x in high - low)

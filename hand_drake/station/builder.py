@@ -39,7 +39,6 @@ from hand_drake.grasp.setup import GraspSetup
 from hand_drake.grasp.supervisor import Supervisor
 from hand_drake.hand.breakaway_clutch import check_break_torque
 from hand_drake.hand.hand_model import add_upenn_hand, set_default_grasp_mode
-from hand_drake.objects.catalogue import default_object_name, get_object_spec
 from hand_drake.objects.drake_adapter import add_object
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.puma560 import FLANGE_FRAME_NAME
@@ -194,9 +193,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     from pydrake.systems.primitives import ConstantVectorSource
 
     hand_params = UPennHandParams()
-    o = scenario.object
-    spec = get_object_spec(o.name or default_object_name(scenario.hand.mode), mass_kg=o.mass_kg, friction=o.friction,
-                           force_overweight=o.force_overweight)
+    spec = scenario.object_spec()
     mode = scenario.hand.mode or spec.default_mode
     grasp_mode_palm_angle(mode)
     break_torque = _default_break_torque(spec) if scenario.hand.break_torque_Nm is None else scenario.hand.break_torque_Nm

@@ -2,6 +2,8 @@
 
 A range is ``[low, high]`` (sampled uniformly) or ``null`` (keep the scenario's value);
 lists of names are sampled uniformly. ``modes: null`` gives each object its default mode.
+``objects`` may name the catalogue's objects and the scenario's own; the scenario checks
+the names (:class:`~hand_drake.station.scenario.Scenario`), since only it knows its own.
 """
 
 from __future__ import annotations
@@ -10,7 +12,6 @@ from dataclasses import dataclass
 from typing import Optional
 
 from hand_drake.errors import InputError, require_finite_in_range
-from hand_drake.objects.catalogue import OBJECT_NAMES
 from hand_drake.params.upenn_hand import GRASP_MODES
 
 
@@ -40,8 +41,8 @@ class CampaignConfig:
         if not self.objects:
             raise InputError("campaign.objects must name at least one object")
         for name in self.objects:
-            if name not in OBJECT_NAMES:
-                raise InputError(f"campaign.objects: {name!r} is not one of {', '.join(OBJECT_NAMES)}")
+            if not isinstance(name, str) or not name:
+                raise InputError(f"campaign.objects: {name!r} is not an object name")
         if self.modes is not None:
             if not self.modes:
                 raise InputError("campaign.modes must be null or name at least one mode")

@@ -6,6 +6,12 @@ A scenario file names only what differs from the defaults below, e.g.::
     hand: {break_torque_Nm: 0.3}
     rates: {supervisor_period_s: 0.014}
 
+Its ``objects`` section may define objects of its own
+(:mod:`hand_drake.station.user_objects`), which extend the catalogue for this scenario:
+``object.name`` and ``campaign.objects`` may name them, and :meth:`Scenario.object_spec`
+resolves the object through the one catalogue look-up
+(:func:`hand_drake.objects.catalogue.get_object_spec` with ``extra``).
+
 Every field has a unit in its name; unknown fields, wrong types and out-of-range values
 raise :class:`~hand_drake.errors.InputError` naming the field (``scenario.object.mass_kg``).
 Shipped scenarios live in ``hand_drake/scenarios/`` (``defaults.yaml``,
@@ -15,17 +21,20 @@ Shipped scenarios live in ``hand_drake/scenarios/`` (``defaults.yaml``,
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Literal, Optional
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.grasp.program import GraspProgram, Step, figure_20_program
+from hand_drake.objects.catalogue import default_object_name, get_object_spec, object_names
 from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import MOTORS, grasp_mode_palm_angle
 from hand_drake.puma.named_poses import NAMED_POSES
 from hand_drake.station.campaign_ranges import CampaignConfig
 from hand_drake.station.rates import validate_periods
 from hand_drake.station.typed_yaml import from_data, load_yaml_file, to_data
+from hand_drake.station.user_objects import UserObjectConfig, resolve_mesh_paths, user_object_spec
 
 SCENARIOS_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 _RATES = Rates()
@@ -237,6 +246,8 @@ class Scenario:
     logging: LoggingConfig = field(default_factory=LoggingConfig)
     faults: FaultsConfig = field(default_factory=FaultsConfig)
     campaign: CampaignConfig = field(default_factory=CampaignConfig)
+    # The scenario's own objects, by name (:mod:`hand_drake.station.user_objects`).
+    objects: dict[str, UserObjectConfig] = field(default_factory=dict)
 
     def __post_init__(self):
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or not 0 <= self.seed < 2**63:
@@ -247,22 +258,64 @@ class Scenario:
             hand_servo_period_s=self.rates.hand_servo_period_s,
             puma_controller_period_s=self.rates.puma_controller_period_s,
             supervisor_period_s=self.rates.supervisor_period_s)
+        names = object_names(self.user_objects)
+        if self.object.name is not None:
+            get_object_spec(self.object.name, extra=self.user_objects)
+        for name in self.campaign.objects:
+            if name not in names:
+                raise InputError(f"campaign.objects: {name!r} is not one of {', '.join(names)}")
+        if self.object.present:
+            self._check_footprint()
+
+    @cached_property
+    def user_objects(self) -> dict:
+        """The scenario's own objects as ObjectSpecs, by name (mesh files read once)."""
+        return {name: user_object_spec(name, config, where=f"scenario.objects.{name}") for name, config in self.objects.items()}
+
+    def object_spec(self):
+        """The object to grasp (``object.name``, or the mode's default object) with the
+        scenario's mass and friction overrides: the one look-up the station builder and
+        the CLI use. InputError as :func:`~hand_drake.objects.catalogue.get_object_spec`."""
+        o = self.object
+        return get_object_spec(o.name or default_object_name(self.hand.mode), mass_kg=o.mass_kg, friction=o.friction,
+                               force_overweight=o.force_overweight, extra=self.user_objects)
+
+    def _check_footprint(self):
+        """InputError unless the object's bounding circle (about its centre, ``object.xy_m``)
+        lies on the table top."""
+        o, t = self.object, self.table
+        name = o.name or default_object_name(self.hand.mode)
+        radius = get_object_spec(name, extra=self.user_objects).bounding_radius_m
+        half = (t.size_xy_m[0] / 2.0, t.size_xy_m[1] / 2.0)
+        centre = t.top_center_xyz_m[:2]
+        if any(abs(o.xy_m[i] - centre[i]) + radius > half[i] + 1e-12 for i in range(2)):
+            raise InputError(
+                f"scenario.object.xy_m: {name}'s footprint (radius {radius * 100:.1f} cm about ({o.xy_m[0]:g}, {o.xy_m[1]:g}) m) "
+                f"is not on the table top (x {centre[0] - half[0]:g}–{centre[0] + half[0]:g} m, "
+                f"y {centre[1] - half[1]:g}–{centre[1] + half[1]:g} m)")
 
 
 def scenario_from_data(data: dict) -> Scenario:
     return from_data(Scenario, data, "scenario")
 
 
-def load_scenario(name_or_path="defaults") -> Scenario:
-    """A shipped scenario by name (``defaults``, ``everything``) or a YAML file by path."""
+def scenario_file(name_or_path) -> Path:
+    """The YAML file of a shipped scenario's name, or the path itself if it is a file."""
     text = str(name_or_path)
     path = Path(text)
     if not path.suffix and (SCENARIOS_DIR / f"{text}.yaml").is_file():
-        path = SCENARIOS_DIR / f"{text}.yaml"
-    elif not path.is_file():
+        return SCENARIOS_DIR / f"{text}.yaml"
+    if not path.is_file():
         shipped = ", ".join(sorted(p.stem for p in SCENARIOS_DIR.glob("*.yaml")))
         raise InputError(f"scenario {text!r} is neither a file nor a shipped scenario ({shipped})")
-    data = load_yaml_file(path)
+    return path
+
+
+def load_scenario(name_or_path="defaults") -> Scenario:
+    """A shipped scenario by name (``defaults``, ``everything``, ``user_objects``) or a YAML
+    file by path. Mesh paths of its own objects are taken relative to the file."""
+    path = scenario_file(name_or_path)
+    data = resolve_mesh_paths(load_yaml_file(path), path.resolve().parent)
     data.setdefault("name", path.stem)
     return scenario_from_data(data)
 

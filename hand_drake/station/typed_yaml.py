@@ -98,6 +98,8 @@ def _convert(tp, value, path):
                 return _convert(non_none[0], value, path)
             except InputError as e:
                 raise InputError(f"{e} (or null)") from None
+        if len(non_none) == 1 and dataclasses.is_dataclass(non_none[0]) and isinstance(value, dict):
+            return _convert(non_none[0], value, path)  # an optional mapping given: its own message names the field
         errors = []
         for a in non_none:
             try:
