@@ -51,3 +51,16 @@ def test_the_default_grasp_repeats_bit_for_bit():
     a, b = _reports_in_two_processes({"seed": 7})
     assert a["success"] is True
     assert _without_wall_clock(a) == _without_wall_clock(b)
+
+
+def test_a_user_mesh_object_episode_repeats_bit_for_bit():
+    """The shipped scenario's bottle (an OBJ mesh: mass properties and convex hull computed
+    from the file in each process) settling on the table during the approach."""
+    from hand_drake.station.scenario import load_scenario, with_overrides
+    from hand_drake.station.typed_yaml import to_data
+
+    scenario = with_overrides(load_scenario("user_objects"), object={"name": "bottle"})
+    data = dict(to_data(scenario), max_sim_time_s=1.5)
+    a, b = _reports_in_two_processes(data)
+    assert a["object"] == "bottle" and a["primitives"]
+    assert _without_wall_clock(a) == _without_wall_clock(b)

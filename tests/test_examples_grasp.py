@@ -1,6 +1,7 @@
-"""examples/04–09 (one coordinated grasp per mode, egg and hammer) run the scenarios the
-system tests run (tests/test_grasp_modes.py, tests/test_grasp_system.py), so those
-episodes are what the examples print; here each example's scenario resolves to its mode
+"""examples/04–09 (one coordinated grasp per mode, egg and hammer) and 11 (the user's own
+objects) run the scenarios the system tests run (tests/test_grasp_modes.py,
+tests/test_grasp_system.py, tests/test_user_objects.py), so those episodes are what the
+examples print; here each example's scenario resolves to its mode
 and object, and one example runs end to end."""
 
 import importlib.util
@@ -41,6 +42,19 @@ def test_egg_and_hammer_example_takes_each_objects_own_settings():
     for name, scenario in scenarios.items():
         assert scenario == with_overrides(Scenario(), object={"name": name})
         assert scenario.hand.mode is None and scenario.hand.break_torque_Nm is None
+
+
+def test_user_objects_example_grasps_the_scenarios_own_objects():
+    from hand_drake.station.scenario import load_scenario
+
+    module = _load("11_user_objects")
+    scenarios = module.scenarios()
+    assert sorted(scenarios) == ["bottle", "hex_can"]
+    for name, scenario in scenarios.items():
+        assert scenario == with_overrides(load_scenario("user_objects"), object={"name": name})
+        assert scenario.object_spec().default_mode == "cylindrical" and scenario.hand.mode is None
+    assert "python examples/11_user_objects.py" in module.__doc__
+    assert module.describe(scenarios["bottle"]).startswith("bottle (mesh): 7.6 × 7.6 × 12.0 cm, 0.123 kg")
 
 
 @pytest.mark.slow

@@ -9,7 +9,9 @@ their own densities.
 Modules: :mod:`~hand_drake.objects.spec` (the data model: parts, stands, object specs),
 :mod:`~hand_drake.objects.geometry` (part and polygon geometry, the prism OBJ text),
 :mod:`~hand_drake.objects.catalogue` (the shipped objects and their look-up),
-:mod:`~hand_drake.objects.payload` (the mass the arm may carry) and
-:mod:`~hand_drake.objects.drake_adapter` (adding an object to a MultibodyPlant; the only
-one that imports pydrake).
+:mod:`~hand_drake.objects.payload` (the mass the arm may carry),
+:mod:`~hand_drake.objects.mesh` (a mesh part's mass properties, from its OBJ file) and
+:mod:`~hand_drake.objects.drake_adapter` (adding an object to a MultibodyPlant); the last
+two are the only ones that import pydrake. A scenario's own objects
+(:mod:`hand_drake.station.user_objects`) join the catalogue's through the same look-up.
 """

@@ -187,8 +187,9 @@ def user_object_spec(name: str, config: UserObjectConfig, *, where: str) -> Obje
         elif p.kind == "mesh":
             scale = 1.0 if p.scale is None else p.scale
             mesh = mesh_properties(p.path, scale, name=f"{where}.parts[{i}].path")
-            parts.append(Part("mesh", (), density, tuple(p.xyz_m), tuple(p.rpy_rad), path=str(p.path), scale=scale,
-                              mesh=mesh))
+            # Absolute, so that the plant built later reads the same file wherever it runs.
+            parts.append(Part("mesh", (), density, tuple(p.xyz_m), tuple(p.rpy_rad), path=str(Path(p.path).resolve()),
+                              scale=scale, mesh=mesh))
         else:
             parts.append(Part(p.kind, tuple(p.size_m), density, tuple(p.xyz_m), tuple(p.rpy_rad)))
     stand = None
