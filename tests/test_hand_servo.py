@@ -45,7 +45,10 @@ def servo_context(mode, setpoint, angle=0.0):
     servo.GetInputPort("setpoint").FixValue(context, [setpoint, 0.0, 0.0, 0.0])
     servo.GetInputPort("motor_position_measured").FixValue(context, [angle, 0.0, 0.0, 0.0])
     servo.GetInputPort("tendon_torque_measured").FixValue(context, [0.0, 0.0, 0.0])
-    servo.GetInputPort("break_torque").FixValue(context, [0.9, 0.9, 0.9])
+    # Fingers half closed (no reset in progress), the motors delivering nothing.
+    servo.GetInputPort("joint_position_measured").FixValue(context, [0.5] * 7)
+    servo.GetInputPort("motor_torque_measured").FixValue(context, [0.0] * 4)
+    servo.set_break_torque_predicted(context, 0.9)
     return servo, context
 
 

@@ -43,7 +43,10 @@ Inputs:
     ``setpoint`` (4): per motor, in the mode's unit (rad, rad/s, N·m tendon, N·m motor).
     ``motor_position_measured`` (4): encoder angles, rad.
     ``tendon_torque_measured`` (3): tendon torque about joint 2 of each finger, N·m.
-    ``break_torque`` (3): each finger's τ_break, N·m (the servo set it at the last reset).
+    ``joint_position_measured`` (7): the potentiometers, rad (``POTENTIOMETER_JOINTS``).
+    ``motor_torque_measured`` (4): the torque each motor's amplifier delivers, N·m (its
+        current reading times the torque constant; the servo's own command unless a fault
+        lies in between).
     ``panic_in`` (1, optional): the PUMA controller's ``panic_out`` (a PanicCause code).
     ``fault`` (1, optional): a non-zero value trips the hand (its code if a known hand
         PanicCause, else HAND_FAULT); for fault injection.
@@ -56,6 +59,20 @@ Outputs (from state, every ``period_s``):
     ``panic_out`` (1): the PanicCause this hand tripped on itself (latched), else 0.
     ``panic_cause`` (1): the PanicCause that stopped the hand (its own or the arm's), else 0.
     ``panic_trip_time_s`` (1, s): the update time of the trip; -1 when not tripped.
+    ``break_torque_predicted`` (3): each finger's τ_break as predicted at its last reset,
+        N·m (below).
+    ``clutch_state_inferred`` (3): each finger's clutch state inferred from its encoder and
+        joint-1 potentiometer, ENGAGED / SLIPPING / REWINDING = 0 / 1 / 2
+        (:mod:`hand_drake.control.slip_inference`).
+
+The reset and τ_break (App. B): no sensor reads τ_break; it is "predicted" from the motor
+current at resetting. When a finger's potentiometers read both joints within
+``open_stop_tolerance_rad`` of open, its amplifier delivers an opening torque and its
+encoder speed is below ``reset_stall_speed_rad_per_s``, for ``reset_dwell_s``, the servo
+predicts τ_break = k · the mean delivered torque over the stay (a running mean, exact for a
+constant torque), and keeps updating it while the finger is held there. The force loop's
+Eq. 1 feed-forward uses that prediction; the drive's true τ_break differs from it by the
+reset's calibration error (:mod:`hand_drake.hand.clutch_state_machine`).
 
 Speed: the update works in plain Python floats and plans a motor's ruckig trajectory only
 in POSITION mode while its reference is not already at rest on the setpoint (the plan
@@ -74,12 +91,16 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.control.hand_panic import HandPanicLimits, hand_trip_cause
 from hand_drake.control.panic import NOT_TRIPPED_TIME_S, PanicCause, PanicLatch
+from hand_drake.control.slip_inference import TURNING_COUNTS, infer_clutch_state, slip_threshold_rad
 from hand_drake.control.trajectories import MotionLimits, OnlineTrajectory
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.params.hand_servo import HandServoParams
-from hand_drake.params.upenn_hand import MOTORS
+from hand_drake.params.upenn_hand import MOTORS, UPennHandParams
 
 NUM_FINGERS = len(MOTORS) - 1
+# The joint-1 and joint-2 potentiometers of finger i are entries 2i and 2i + 1 of
+# ``joint_position_measured`` (primary_sensors.POTENTIOMETER_JOINTS).
+_POT_Q1 = tuple(2 * i for i in range(NUM_FINGERS))
 
 
 # Drake keeps Python systems alive until the interpreter tears down, after ruckig's
@@ -136,11 +157,16 @@ class HandServo(LeafSystem):
         panic_limits: when the servo pulls the panic line itself
             (:class:`~hand_drake.control.hand_panic.HandPanicLimits`); None: only the
             ``fault`` input trips it.
+        break_torque_Nm: the τ_break prediction before the first reset, N·m (default
+            k · the params' default reset torque); see :meth:`set_break_torque_predicted`.
+        potentiometer_resolution_rad, potentiometer_noise_std_rad: what the slip inference's
+            threshold allows for (the potentiometers' own settings).
     """
 
     def __init__(self, peak_torque_Nm: float, motor_damping_Nm_s_per_rad: float,
                  params: HandServoParams | None = None, *, offset_s: float | None = None,
-                 panic_limits: HandPanicLimits | None = HandPanicLimits()):
+                 panic_limits: HandPanicLimits | None = HandPanicLimits(), break_torque_Nm: float | None = None,
+                 potentiometer_resolution_rad: float = 0.0, potentiometer_noise_std_rad: float = 0.0):
         super().__init__()
         p = params or HandServoParams()
         self._p = p
@@ -164,7 +190,8 @@ class HandServo(LeafSystem):
         self._setpoint_in = self.DeclareVectorInputPort("setpoint", n)
         self._position_in = self.DeclareVectorInputPort("motor_position_measured", n)
         self._tendon_in = self.DeclareVectorInputPort("tendon_torque_measured", NUM_FINGERS)
-        self._break_in = self.DeclareVectorInputPort("break_torque", NUM_FINGERS)
+        self._joints_in = self.DeclareVectorInputPort("joint_position_measured", 2 * NUM_FINGERS + 1)
+        self._delivered_in = self.DeclareVectorInputPort("motor_torque_measured", n)
         self._panic_in = self.DeclareVectorInputPort("panic_in", 1)
         self._fault_in = self.DeclareVectorInputPort("fault", 1)
         self._reset_in = self.DeclareVectorInputPort("panic_reset", 1)
@@ -189,7 +216,30 @@ class HandServo(LeafSystem):
         self.DeclareStateOutputPort("panic_out", self._panic_out)
         self.DeclareStateOutputPort("panic_cause", self._panic_cause)
         self.DeclareStateOutputPort("panic_trip_time_s", self._panic_time)
+        for name in ("breakaway_calibration_k", "reset_dwell_s", "reset_stall_speed_rad_per_s"):
+            require_finite_in_range(f"servo {name}", getattr(p, name), 1e-12, None)
+        initial = (p.breakaway_calibration_k * UPennHandParams().breakaway.default_reset_torque_Nm
+                   if break_torque_Nm is None
+                   else require_finite_in_range("predicted break torque", break_torque_Nm, 0.0, None, unit="N·m"))
+        self._slip_threshold = slip_threshold_rad(p.joint1_ratio, p.encoder_counts_per_rev,
+                                                  potentiometer_resolution_rad, potentiometer_noise_std_rad)
+        self._turning = TURNING_COUNTS * 2.0 * math.pi / p.encoder_counts_per_rev
+        self._break_predicted = self.DeclareDiscreteState(BasicVector([initial] * NUM_FINGERS))
+        self._clutch_inferred = self.DeclareDiscreteState(NUM_FINGERS)
+        # Per finger: [time held on the open stops (s), mean delivered torque over the stay
+        # (N·m, opening positive), joint-1 potentiometer at the last update (rad)].
+        self._reset_memo = self.DeclareDiscreteState(3 * NUM_FINGERS)
+        self.DeclareStateOutputPort("break_torque_predicted", self._break_predicted)
+        self.DeclareStateOutputPort("clutch_state_inferred", self._clutch_inferred)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, offset, self._update)
+
+    def set_break_torque_predicted(self, context, break_torque_Nm):
+        """Sets the τ_break prediction (N·m, one value or one per finger) in this system's
+        ``context``, as if the fingers had just been reset to it."""
+        values = np.broadcast_to(np.asarray(break_torque_Nm, dtype=float), (NUM_FINGERS,))
+        for i, v in enumerate(values):
+            require_finite_in_range("predicted break torque", float(v), 0.0, None, unit="N·m")
+        context.get_mutable_discrete_state(self._break_predicted).set_value(values.copy())
 
     def _optional_input(self, context, port) -> float:
         return port.Eval(context)[0] if port.HasValue(context) else 0.0
@@ -224,7 +274,8 @@ class HandServo(LeafSystem):
             for i, value in enumerate(self._mode_in.Eval(context).tolist()):
                 mode = _MODE_OF_VALUE.get(value)
                 modes.append(int(check_mode(value, MOTORS[i])) if mode is None else mode)
-        break_torques = self._break_in.Eval(context).tolist()
+        break_torques = context.get_discrete_state(self._break_predicted).value().tolist()
+        self._sense_clutches(context, discrete_state, angles, velocity, memo, break_torques)
 
         torque = [0.0] * n
         for i in range(n):
@@ -302,6 +353,41 @@ class HandServo(LeafSystem):
                 discrete_state.set_value(self._panic_out, latch_now[0:1])
                 discrete_state.set_value(self._panic_cause, latch_now[1:2])
                 discrete_state.set_value(self._panic_time, latch_now[2:3])
+
+    def _sense_clutches(self, context, discrete_state, angles, velocity, memo, break_torques):
+        """The slip inference and the reset's τ_break prediction (module docstring), from
+        this period's samples; updates ``break_torques`` (the predictions the force loop
+        uses from this update on) and writes what changed."""
+        p, T = self._p, self._period
+        joints = self._joints_in.Eval(context).tolist()
+        delivered = self._delivered_in.Eval(context).tolist()
+        inferred = context.get_discrete_state(self._clutch_inferred).value().tolist()
+        reset_memo = context.get_discrete_state(self._reset_memo).value().tolist()
+        before = list(break_torques), list(inferred), list(reset_memo)
+        q1_open, q2_open, tolerance = p.joint1_open_rad, p.joint2_open_rad, p.open_stop_tolerance_rad
+        for i in range(NUM_FINGERS):
+            q1, q2 = joints[_POT_Q1[i]], joints[_POT_Q1[i] + 1]
+            dwell, mean, q1_last = reset_memo[3 * i:3 * i + 3]
+            if memo[6 * i] >= 0.0:  # not the first update: one period's lag
+                inferred[i] = float(infer_clutch_state(
+                    int(inferred[i]), angles[i] - memo[6 * i + 4], q1 - q1_last, joint1_ratio=p.joint1_ratio,
+                    threshold_rad=self._slip_threshold, turning_rad=self._turning))
+            opening = -delivered[i]
+            if (q1 <= q1_open + tolerance and q2 <= q2_open + tolerance and opening > 0.0
+                    and abs(velocity[i]) <= p.reset_stall_speed_rad_per_s):
+                dwell += T
+                mean += (opening - mean) * (T / dwell)  # a running mean: exact for a constant torque
+                if dwell >= p.reset_dwell_s - 1e-12:
+                    break_torques[i] = p.breakaway_calibration_k * mean
+            else:
+                dwell = mean = 0.0
+            reset_memo[3 * i:3 * i + 3] = (dwell, mean, q1)
+        if break_torques != before[0]:
+            discrete_state.set_value(self._break_predicted, break_torques)
+        if inferred != before[1]:
+            discrete_state.set_value(self._clutch_inferred, inferred)
+        if reset_memo != before[2]:
+            discrete_state.set_value(self._reset_memo, reset_memo)
 
     def _govern(self, tau, speed, limit):
         """Near ``limit`` the command may not push faster: it brakes in proportion to the

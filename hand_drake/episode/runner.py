@@ -102,6 +102,7 @@ def run_episode(scenario: Scenario, *, meshcat=None, record: bool = False, realt
             break
     wall = time.perf_counter() - wall_start
     report = _report(station, seq, truth, t, wall, finished=finished_at is not None)
+    report.update(_break_torques(station, root))
     report["build_time_s"] = build_time
     return EpisodeResult(report=report, station=station, simulator=simulator, truth=truth)
 
@@ -148,7 +149,7 @@ def _report(station, seq, truth: GroundTruth, sim_time: float, wall: float, *, f
         "closure": {"stable": closure.get("stable"), "reason": closure.get("reason"),
                     "method": closure.get("method"), "tau": closure.get("tendon_torque_Nm"),
                     "forces_N": closure.get("forces_N")},
-        "break_torque": station.break_torque_Nm,
+        "break_torque": station.break_torque_Nm,  # the target: the scenario's or the object's τ_break
         "lift_height_m": lift_height,
         "object_slip_m": slip,
         "max_contact_force_N": max_force,
@@ -159,6 +160,15 @@ def _report(station, seq, truth: GroundTruth, sim_time: float, wall: float, *, f
         "realtime_factor": sim_time / wall if wall > 0 else 0.0,
         "seed": station.scenario.seed,
     }
+
+
+def _break_torques(station, root_context) -> dict:
+    """Each finger's τ_break at the end (thumb, finger_a, finger_b; N·m): as the servo
+    predicted it at the last reset (what the grasp logic used) and the clutch's own (the
+    drive's truth, off by the reset's calibration error)."""
+    out = station.hand_systems.outputs
+    return {"break_torque_predicted_Nm": [float(x) for x in out["break_torque_predicted"].Eval(root_context)],
+            "break_torque_actual_Nm": [float(x) for x in out["break_torque"].Eval(root_context)]}
 
 
 def _last(records, name, predicate=lambda r: True):

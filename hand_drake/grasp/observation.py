@@ -27,7 +27,10 @@ class Observation:
     controller stopped it at its last followable point, or at its start).
     Hand (primary): ``finger_q1``/``finger_q2`` (3, potentiometers), ``palm_angle``,
     ``motor_angle``/``motor_speed`` (4, encoders), ``tendon_torque`` (3, about joint 2),
-    ``clutch_slipping`` (3), ``break_torque`` (3, joint-1 N·m).
+    ``clutch_slipping`` (3, the servo's inference from encoder and joint-1 potentiometer,
+    :mod:`hand_drake.control.slip_inference`), ``break_torque`` (3, joint-1 N·m: τ_break as
+    predicted at the last reset, k · the reset's motor torque; the clutch's own differs by
+    the reset's calibration error, App. B).
     Tactile (secondary): per array ``*_contact`` (bool), ``*_force`` (N) and ``*_cop``
     (centre of pressure, m, in the array frame K); link 2's reading is the fingertip's
     flat and curved arrays together. ``fingertip_force_S`` (3×3, N, in each S).

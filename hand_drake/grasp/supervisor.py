@@ -2,7 +2,9 @@
 
 The place where HCCL/RCCL-level commands enter: each period it gathers what the
 supervisor may know — the arm's measured joints and controller status, the hand servo's
-primary sensors (encoders, potentiometers, tendon tension, clutch state), the secondary
+primary sensors (encoders, potentiometers, tendon tension) and what the servo derives from
+them (its encoder speed, the clutch state it infers, the τ_break it predicted at the last
+reset; never the drives' own clutch state or τ_break, which no sensor gives), the secondary
 sensors (tactile arrays, fingertip force/moment) — into an
 :class:`~hand_drake.grasp.observation.Observation`, runs one tick of the grasp
 :class:`~hand_drake.grasp.sequencer.Sequencer`, and holds the resulting arm command and
@@ -15,7 +17,9 @@ Input ports:
   ``arm_panic_cause`` (1, PanicCause code);
   ``hand_motor_position`` (4, rad), ``hand_motor_velocity`` (4, rad/s),
   ``hand_joint_position`` (7, rad; potentiometer order), ``hand_tendon_torque`` (3, N·m),
-  ``hand_clutch_state`` (3), ``hand_break_torque`` (3, N·m), ``hand_panic_cause`` (1);
+  ``hand_clutch_state_inferred`` (3: the servo's slip inference, 0 / 1 / 2 = engaged /
+  slipping / rewinding), ``hand_break_torque_predicted`` (3, N·m: the servo's prediction at
+  the last reset), ``hand_panic_cause`` (1);
   per tactile array ``<array>.contact_detected`` (1), ``<array>.normal_force`` (1, N),
   ``<array>.center_of_pressure`` (3, m in K); per fingertip sensor ``<sensor>.force``
   (3, N in S); ``body_poses`` (abstract, the plant's) for the hand's kinematics.
@@ -38,6 +42,7 @@ from hand_drake.control.arm_command import ArmCommand
 from hand_drake.grasp.approach import X_EH as default_X_EH
 from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.sequencer import Sequencer, SequencerState
+from hand_drake.hand.clutch_state_machine import SLIPPING
 from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.puma.kinematics import flange_pose
@@ -77,7 +82,7 @@ class Supervisor(LeafSystem):
             ("arm_state", 12), ("arm_target_reached", 1), ("arm_line_progress_m", 1),
             ("arm_line_unreachable", 1), ("arm_panic_cause", 1),
             ("hand_motor_position", 4), ("hand_motor_velocity", 4), ("hand_joint_position", 7),
-            ("hand_tendon_torque", 3), ("hand_clutch_state", 3), ("hand_break_torque", 3),
+            ("hand_tendon_torque", 3), ("hand_clutch_state_inferred", 3), ("hand_break_torque_predicted", 3),
             ("hand_panic_cause", 1))}
         for name in self._tactile_names:
             for port, size in (("contact_detected", 1), ("normal_force", 1), ("center_of_pressure", 3)):
@@ -153,8 +158,8 @@ class Supervisor(LeafSystem):
             finger_q1=q_hand[0:6:2].copy(), finger_q2=q_hand[1:6:2].copy(), palm_angle=float(q_hand[6]),
             motor_angle=v(context, "hand_motor_position").copy(), motor_speed=v(context, "hand_motor_velocity").copy(),
             tendon_torque=v(context, "hand_tendon_torque").copy(),
-            clutch_slipping=v(context, "hand_clutch_state") == 1,
-            break_torque=v(context, "hand_break_torque").copy(),
+            clutch_slipping=v(context, "hand_clutch_state_inferred") == SLIPPING,
+            break_torque=v(context, "hand_break_torque_predicted").copy(),
             panic=int(max(v(context, "arm_panic_cause")[0], v(context, "hand_panic_cause")[0])))
         poses = self._body_poses.Eval(context)
         X_WH = poses[int(self._palm_body_index)].GetAsMatrix4() @ self._X_BH_palm

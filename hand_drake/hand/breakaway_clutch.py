@@ -31,8 +31,9 @@ Outputs (all from state, updated every ``period_s``):
     ``motor_state`` (2): [θ, ω], motor rad (0 = open with no memory) and rad/s.
     ``joint_torque`` (2): [τ1, τ2], N·m, the worm torques over the last step (τ2 is the
         tendon-tension torque about joint 2, App. C).
-    ``clutch_state`` (1): ENGAGED / SLIPPING / REWINDING as 0 / 1 / 2.
-    ``break_torque`` (1): τ_break, joint-1 N·m.
+    ``clutch_state`` (1): ENGAGED / SLIPPING / REWINDING as 0 / 1 / 2 (ground truth; the
+        servo infers it from its sensors, :mod:`hand_drake.control.slip_inference`).
+    ``break_torque`` (1): τ_break, joint-1 N·m (the drive's true one: no sensor reads it).
     ``slip_memory`` (1): s, joint-1 rad.
 
 Timing: the update runs ``offset_s`` (default half a plant step) after each plant step, so
@@ -49,6 +50,7 @@ from hand_drake.hand.clutch_state_machine import (  # noqa: F401 (re-exported)
     CLUTCH_STATE_NAMES, ENGAGED, REWINDING, SLIP_EPS, SLIPPING, ClutchDriveConstants, ClutchState,
     clutch_state_at_rest, step_clutch_drive)
 from hand_drake.hand.hand_model import UPennHandModel, finger_joint_names
+from hand_drake.params.upenn_hand import FINGERS
 
 
 def max_break_torque_Nm(params) -> float:
@@ -76,10 +78,15 @@ class BreakawayFingerDrive(LeafSystem):
         offset_s: update phase (s); default half a period (after the plant's update).
         break_torque_Nm: initial τ_break (N·m); default k · ``default_reset_torque_Nm``.
         worm_efficiency: η; default the gear train's (0.65); 1.0 is Eq. 1's ideal case.
+        break_torque_calibration_error: σ of the reset's calibration error ε, a fraction
+            (App. B: τ_break is predicted from the reset current "to within 0.5 %"); each
+            reset sets τ_break = k · τ_reset · (1 + ε). Default 0: exactly k · τ_reset.
+        calibration_seed: seed of the ε draws (with the finger's index), e.g. the scenario's.
     """
 
     def __init__(self, model: UPennHandModel, finger: str, *, period_s: float, offset_s: float | None = None,
-                 break_torque_Nm: float | None = None, worm_efficiency: float | None = None):
+                 break_torque_Nm: float | None = None, worm_efficiency: float | None = None,
+                 break_torque_calibration_error: float = 0.0, calibration_seed: int = 0):
         super().__init__()
         p = model.params
         self.finger = finger
@@ -100,7 +107,12 @@ class BreakawayFingerDrive(LeafSystem):
         tau_break = check_break_torque(p, k * reset if break_torque_Nm is None else break_torque_Nm)
 
         self._params = p
-        self._constants = ClutchDriveConstants.from_params(p, period, eta, k)
+        sigma = require_finite_in_range("break torque calibration error", break_torque_calibration_error, 0.0, 0.1)
+        if isinstance(calibration_seed, bool) or int(calibration_seed) != calibration_seed or calibration_seed < 0:
+            raise InputError(f"calibration seed must be an integer ≥ 0, got {calibration_seed!r}")
+        self._constants = ClutchDriveConstants.from_params(
+            p, period, eta, k, calibration_error_std=sigma,
+            calibration_seed=(int(calibration_seed), FINGERS.index(finger)))
         f = p.finger
         self._q1_open, self._q1_closed = f.joint1_open_rad, f.joint1_closed_rad
         self._q2_open, self._q2_closed = f.joint2_open_rad, f.joint2_closed_rad

@@ -69,15 +69,21 @@ Reset (App. B)
 --------------
 When the motor holds the finger on its open stops (both joints within
 ``open_stop_tolerance_rad`` of open, s = 0, opening torque, motor stalled) for
-``reset_dwell_s``, τ_break := k · τ_reset, τ_reset the mean motor torque (the limited
-torque the amplifier actually delivers) over the stay; it keeps updating while the motor
-holds.
+``reset_dwell_s``, τ_break := k · τ_reset · (1 + ε), τ_reset the mean motor torque (the
+limited torque the amplifier actually delivers) over the stay (a running mean, so that a
+constant torque gives exactly that torque); it keeps updating while the motor holds.
+App. B "predicts" τ_break from the reset current "to within 0.5 %": ε is that calibration
+error, drawn once per reset (per stay on the stops that reaches the dwell) from
+N(0, σ²) by :func:`reset_calibration_error`, deterministically from the drive's seed,
+the finger and the reset's index; σ = 0 (the default) gives ε = 0, the exact k · τ_reset.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import NamedTuple
+
+import numpy as np
 
 from hand_drake.hand.finger_inertia import FingerInertia
 from hand_drake.hand.worm_drive import WormMotor, stall_advance, worm_torque
@@ -91,6 +97,8 @@ _STOP_EPS = 1e-4
 # Breakaway settling: secant updates at its start, and settled updates in a row that end it.
 _SECANT_UPDATES = 20
 _SETTLED_RUN = 10
+# Keeps the calibration draws apart from other streams drawn from the same seed.
+_CALIBRATION_STREAM = 0xB2EA
 
 
 class ClutchState(NamedTuple):
@@ -121,20 +129,22 @@ class ClutchState(NamedTuple):
     v1_prev: float  #: joint-1 rate at the last update, rad/s.
     v2_prev: float  #: joint-2 rate at the last update, rad/s.
     reset_dwell: float  #: time held on the open stops so far, s.
-    reset_torque_time: float  #: ∫|τ_m| dt over that stay, N·m·s.
+    reset_torque_mean: float  #: mean |τ_m| over that stay, N·m.
     settle_left: float  #: breakaway-settling updates left (0: not settling).
     settle_floor: float  #: joint-1 wheel angle the settling may not pass, rad.
     secant_tau1: float  #: the secant's last iterate: τ1, N·m ...
     secant_w1: float  #: ... and w1, rad.
     load_prev: float  #: the motor's resisting load at the last update, motor N·m (≥ 0).
     settled_run: float  #: settled updates in a row during the settling.
+    reset_count: float = 0.0  #: resets so far (stays on the stops that reached the dwell).
+    reset_error: float = 0.0  #: the calibration error ε of the current (last) reset.
 
 
 def clutch_state_at_rest(q1: float, q2: float, theta: float, slip: float, tau_break: float) -> ClutchState:
     """The drive at rest, engaged, with its wheels at joint angles (q1, q2) rad, the motor at
     ``theta`` (motor rad), memory ``slip`` (joint-1 rad) and τ_break (N·m)."""
     return ClutchState(q1, q2, 0.0, 0.0, theta, 0.0, ENGAGED, tau_break, slip,
-                       q1, q1, 0.0, 0.0, 0.0, 0.0, 0.0, q1, 0.0, q1, 0.0, 0.0)
+                       q1, q1, 0.0, 0.0, 0.0, 0.0, 0.0, q1, 0.0, q1, 0.0, 0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -167,11 +177,15 @@ class ClutchDriveConstants:
     stall_speed: float  #: motor speed below which it counts as stalled for the reset, rad/s.
     settle_updates: int  #: breakaway-settling updates at most.
     settled_speed: float  #: joint-1 speed below which the settling counts the joint at rest, rad/s.
+    calibration_error_std: float = 0.0  #: σ of the reset's calibration error ε (a fraction).
+    calibration_seed: tuple = ()  #: entropy of the ε draws (the scenario seed, the finger).
 
     @classmethod
-    def from_params(cls, params, period_s: float, worm_efficiency: float, calibration_k: float):
-        """From ``UPennHandParams`` for update period ``period_s`` (s), worm efficiency η
-        and breakaway calibration k (already validated)."""
+    def from_params(cls, params, period_s: float, worm_efficiency: float, calibration_k: float,
+                    calibration_error_std: float = 0.0, calibration_seed: tuple = ()):
+        """From ``UPennHandParams`` for update period ``period_s`` (s), worm efficiency η,
+        breakaway calibration k and the σ and seed of its per-reset error (already
+        validated)."""
         p = params
         lock, f, clutch = p.lock, p.finger, p.breakaway
         return cls(
@@ -187,7 +201,24 @@ class ClutchDriveConstants:
             recouple_fraction=clutch.recouple_fraction, rewind_torque=clutch.rewind_torque_Nm,
             reset_dwell=clutch.reset_dwell_s, open_stop_tolerance=clutch.open_stop_tolerance_rad,
             stall_speed=clutch.stall_speed_rad_per_s, settle_updates=clutch.breakaway_settle_updates,
-            settled_speed=clutch.settled_speed_rad_per_s)
+            settled_speed=clutch.settled_speed_rad_per_s,
+            calibration_error_std=float(calibration_error_std), calibration_seed=tuple(calibration_seed))
+
+
+def reset_calibration_error(std: float, seed: tuple, reset_index: int) -> float:
+    """ε of reset number ``reset_index`` (1, 2, ...): a draw from N(0, ``std``²) that
+    depends only on (``seed``, ``reset_index``), so the same seed gives the same errors in
+    any process; exactly 0.0 when ``std`` is 0 (App. B's "to within 0.5 %": σ = 0.005)."""
+    if std == 0.0:
+        return 0.0
+    return float(std * np.random.default_rng([*seed, _CALIBRATION_STREAM, int(reset_index)]).standard_normal())
+
+
+def reset_break_torque(calibration_k: float, reset_torque_mean: float, error: float) -> float:
+    """τ_break a reset sets from the mean reset torque (motor N·m) with calibration error
+    ε: k · τ_reset · (1 + ε); k · τ_reset exactly when ε = 0."""
+    tau = calibration_k * reset_torque_mean
+    return tau * (1.0 + error) if error != 0.0 else tau
 
 
 def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: float, v1: float, v2: float,
@@ -212,7 +243,8 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
     mode = s.mode
     tau_break = s.tau_break
     q1_before, q1_before2, v1_before, v2_before = s.q1_prev, s.q1_prev2, s.v1_prev, s.v2_prev
-    dwell, torque_time = s.reset_dwell, s.reset_torque_time
+    dwell, torque_mean = s.reset_dwell, s.reset_torque_mean
+    reset_count, reset_error = s.reset_count, s.reset_error
     settle, floor1, tau1_iter, w1_iter = s.settle_left, s.settle_floor, s.secant_tau1, s.secant_w1
     load_before, settled_run = s.load_prev, s.settled_run
     h, g1, g2 = c.period, c.g1, c.g2
@@ -320,15 +352,20 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
     # Reset on the open stops (App. B).
     if (q1 <= c.q1_open + c.open_stop_tolerance and q2 <= c.q2_open + c.open_stop_tolerance and slip == 0.0
             and torque < 0.0 and abs(omega_new) <= c.stall_speed):
+        was_reset = dwell >= c.reset_dwell - 1e-12
         dwell += h
-        torque_time -= torque * h
+        torque_mean += (-torque - torque_mean) * (h / dwell)  # a running mean: exact for a constant torque
         if dwell >= c.reset_dwell - 1e-12:
-            tau_break = c.calibration_k * torque_time / dwell
+            if not was_reset:  # this stay has just become a reset: its calibration error
+                reset_count += 1.0
+                reset_error = reset_calibration_error(c.calibration_error_std, c.calibration_seed, int(reset_count))
+            tau_break = reset_break_torque(c.calibration_k, torque_mean, reset_error)
     else:
-        dwell = torque_time = 0.0
+        dwell = torque_mean = 0.0
 
     return (ClutchState(w1, w2, wd1, wd2, theta, omega_new, mode, tau_break, slip, q1, q1_before, v1, v2,
-                        dwell, torque_time, settle, floor1, tau1_iter, w1_iter, load, settled_run),
+                        dwell, torque_mean, settle, floor1, tau1_iter, w1_iter, load, settled_run,
+                        reset_count, reset_error),
             tau1, tau2)
 
 

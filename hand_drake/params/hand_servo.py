@@ -11,7 +11,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from hand_drake.params.upenn_hand import UPennHandParams
 from hand_drake.units import DEG, MS
+
+_HAND = UPennHandParams()
 
 _SERVO_PERIOD_S = 1.75 * MS  # App. C: "the PC/AT at 1.75 ms"
 # Choice: inertia the servo assumes at the motor shaft: the 1.3e-7 kg·m² rotor plus about
@@ -74,3 +77,16 @@ class HandServoParams:
     joint1_ratio: float = 64.0
     joint2_ratio: float = 96.0
     worm_efficiency: float = 0.65
+    # The reset as the servo sees it (App. B: τ_break is "a scalar multiple of the motor
+    # current applied at resetting"): a finger counts as held on its open stops when both
+    # its potentiometers read within the tolerance of open, its motor delivers an opening
+    # torque (the amplifier's current reading) and its encoder speed is below the stall
+    # speed; after the dwell the servo predicts τ_break = k · the mean torque of the stay.
+    # The same numbers as the drive's (params Breakaway, FingerGeometry, Motor).
+    breakaway_calibration_k: float = _HAND.breakaway.calibration_k
+    reset_dwell_s: float = _HAND.breakaway.reset_dwell_s
+    reset_stall_speed_rad_per_s: float = _HAND.breakaway.stall_speed_rad_per_s
+    open_stop_tolerance_rad: float = _HAND.breakaway.open_stop_tolerance_rad
+    joint1_open_rad: float = _HAND.finger.joint1_open_rad
+    joint2_open_rad: float = _HAND.finger.joint2_open_rad
+    encoder_counts_per_rev: int = _HAND.motor.encoder_counts_per_rev

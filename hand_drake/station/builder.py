@@ -213,7 +213,9 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     # between them; the hand instance is driven through the in-plant PD only.
     servo_params = HandServoParams(period_s=scenario.rates.hand_servo_period_s)
     hand_systems = add_hand_systems(builder, plant, hand, servo_params=servo_params, break_torque_Nm=break_torque,
-                                    potentiometer_noise_std_rad=0.0, noise_seed=scenario.seed, name=names["hand"],
+                                    potentiometer_noise_std_rad=0.0, noise_seed=scenario.seed,
+                                    break_torque_calibration_error=scenario.hand.break_torque_calibration_error,
+                                    name=names["hand"],
                                     zero_feedforward=True,
                                     splice=lambda inner, leaves: apply_hand_faults(inner, scenario, leaves))
     # The 7 ms PUMA controller, whose model of the arm carries the hand.
@@ -247,7 +249,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     hs = hand_systems.outputs
     for src, dst in (("motor_position_measured", "hand_motor_position"), ("motor_velocity_estimated", "hand_motor_velocity"),
                      ("joint_position_measured", "hand_joint_position"), ("tendon_torque_measured", "hand_tendon_torque"),
-                     ("clutch_state", "hand_clutch_state"), ("break_torque", "hand_break_torque")):
+                     ("clutch_state_inferred", "hand_clutch_state_inferred"),
+                     ("break_torque_predicted", "hand_break_torque_predicted")):
         c(hs[src], supervisor.GetInputPort(dst))
     if "panic_out" in hs:
         c(hs["panic_out"], supervisor.GetInputPort("hand_panic_cause"))
@@ -352,7 +355,8 @@ def _add_loggers(builder, scenario, plant, puma, controller, hand_systems, super
         "supervisor.servo_setpoint": supervisor.GetOutputPort("servo_setpoint"),
     }
     for signal in ("motor_position_measured", "motor_torque_commanded", "joint_position_measured", "joint_torque",
-                 "tendon_torque_measured", "clutch_state", "break_torque"):
+                 "tendon_torque_measured", "clutch_state", "break_torque", "clutch_state_inferred",
+                 "break_torque_predicted"):
         ports[f"hand.{signal}"] = hand_systems.outputs[signal]
     inner = DiagramBuilder()
     loggers = {}

@@ -31,9 +31,11 @@ port                               size  meaning
 ``hand.joint_position_measured``      7  potentiometer angles, rad (``POTENTIOMETER_JOINTS``)
 ``hand.joint_torque``                 7  worm torques on the same joints, N·m
 ``hand.tendon_torque_measured``       3  torque about each finger's joint 2, N·m
-``hand.clutch_state``                 3  ENGAGED / SLIPPING / REWINDING = 0 / 1 / 2
-``hand.break_torque``                 3  τ_break per finger, N·m
-``hand.slip_memory``                  3  clutch memory per finger, joint-1 rad
+``hand.clutch_state``                 3  ENGAGED / SLIPPING / REWINDING = 0 / 1 / 2 (the drives' truth)
+``hand.break_torque``                 3  τ_break per finger, N·m (the drives' truth)
+``hand.slip_memory``                  3  clutch memory per finger, joint-1 rad (the drives' truth)
+``hand.clutch_state_inferred``        3  the servo's inference of the clutch state from its sensors
+``hand.break_torque_predicted``       3  τ_break per finger as the servo predicted it at the last reset
 ``hand.panic_in``  (input)            1  the PUMA controller's ``panic_out`` (optional)
 ``hand.fault``  (input)               1  a non-zero value trips the hand (optional; faults)
 ``hand.panic_reset``  (input)         1  a rising edge through 0.5 clears a trip (optional)
@@ -41,6 +43,10 @@ port                               size  meaning
 ``hand.panic_cause``                  1  the PanicCause that stopped the hand, else 0
 ``hand.panic_trip_time_s``            1  the servo update time of the trip, s (-1: none)
 =================================  ====  ==============================================
+
+The three "drives' truth" ports are for tests, loggers and reports only: no sensor of the
+hand gives them, and the servo (which reads only the encoders, potentiometers, tendon
+sensors and its amplifiers' delivered torque) and the supervisor never read them.
 """
 
 from __future__ import annotations
@@ -107,16 +113,19 @@ class HandSystems:
             sensor.sample_now(sensor.GetMyMutableContextFromRoot(root_context))
 
     def set_break_torques(self, root_context, break_torque_Nm: float):
-        """Sets τ_break (N·m) of all three fingers, as if just reset."""
+        """Sets τ_break (N·m) of all three fingers, and the servo's prediction of it, as if
+        just reset (with no calibration error)."""
         for drive in self.finger_drives.values():
             drive.set_break_torque(drive.GetMyMutableContextFromRoot(root_context), break_torque_Nm)
+        self.servo.set_break_torque_predicted(self.servo.GetMyMutableContextFromRoot(root_context), break_torque_Nm)
 
 
 def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: float | None = None,
                      servo_params: HandServoParams | None = None, break_torque_Nm: float | None = None,
                      worm_efficiency: float | None = None, potentiometer_resolution_rad: float = 0.0,
                      potentiometer_noise_std_rad: float = 0.0, tendon_resolution_Nm: float = 0.0,
-                     tendon_noise_std_Nm: float = 0.0, noise_seed: int = 0, name: str = "hand",
+                     tendon_noise_std_Nm: float = 0.0, noise_seed: int = 0,
+                     break_torque_calibration_error: float = 0.0, name: str = "hand",
                      zero_feedforward: bool = False, splice=None) -> HandSystems:
     """Adds the sub-diagram ``name`` of drives, primary sensors and servo for the hand in
     ``plant`` (finalised, in ``builder``) and connects it to the plant. Returns the
@@ -125,7 +134,8 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     ``drive_period_s`` defaults to the plant's time step; ``worm_efficiency`` (η, default
     the params') applies to all four drives. ``zero_feedforward`` also feeds zeros to the
     plant's actuation input for the hand, which is then driven through the in-plant PD
-    only. ``splice(inner_builder, hand_systems)``, if given, is called once everything in
+    only. ``break_torque_calibration_error`` (σ, a fraction) is the drives' per-reset
+    calibration error of τ_break (App. B), drawn from ``noise_seed``. ``splice(inner_builder, hand_systems)``, if given, is called once everything in
     the sub-diagram is connected and before its ports are exported, with the leaf-port
     :class:`HandSystems`: it may insert systems between the leaves (and replace entries of
     ``hand_systems.outputs`` by their outputs) and returns what it added by name
@@ -149,7 +159,8 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     finger_drives = {}
     for finger in FINGERS:
         drive = builder.AddNamedSystem(f"hand_drive_{finger}", BreakawayFingerDrive(
-            model, finger, period_s=period, break_torque_Nm=break_torque_Nm, worm_efficiency=worm_efficiency))
+            model, finger, period_s=period, break_torque_Nm=break_torque_Nm, worm_efficiency=worm_efficiency,
+            break_torque_calibration_error=break_torque_calibration_error, calibration_seed=noise_seed))
         hand_state(drive.GetInputPort("hand_state"))
         finger_drives[finger] = drive
     palm_drive = builder.AddNamedSystem("hand_drive_palm", PalmDrive(
@@ -192,14 +203,19 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
         builder.Connect(finger_drives[finger].GetOutputPort("joint_torque"),
                         tendon.GetInputPort(f"joint_torque_{finger}"))
 
+    initial_break = p.breakaway.calibration_k * p.breakaway.default_reset_torque_Nm if break_torque_Nm is None \
+        else break_torque_Nm
     servo = builder.AddNamedSystem("hand_servo", HandServo(
-        p.motor.peak_torque_Nm, p.motor.viscous_damping_Nm_s_per_rad, servo_params))
+        p.motor.peak_torque_Nm, p.motor.viscous_damping_Nm_s_per_rad, servo_params, break_torque_Nm=initial_break,
+        potentiometer_resolution_rad=potentiometer_resolution_rad,
+        potentiometer_noise_std_rad=potentiometer_noise_std_rad))
     builder.Connect(encoders.GetOutputPort("motor_position_measured"), servo.GetInputPort("motor_position_measured"))
     builder.Connect(tendon.GetOutputPort("tendon_torque_measured"), servo.GetInputPort("tendon_torque_measured"))
-    break_torques = builder.AddNamedSystem("hand_break_torques_to_servo", Multiplexer([1] * len(FINGERS)))
-    for i, finger in enumerate(FINGERS):
-        builder.Connect(finger_drives[finger].GetOutputPort("break_torque"), break_torques.get_input_port(i))
-    builder.Connect(break_torques.get_output_port(), servo.GetInputPort("break_torque"))
+    builder.Connect(potentiometers.GetOutputPort("joint_position_measured"),
+                    servo.GetInputPort("joint_position_measured"))
+    # The amplifiers' current reading: the torque each motor is given (a fault spliced
+    # after the command, e.g. a weak motor, shows in it).
+    builder.Connect(servo.GetOutputPort("torque_commanded"), servo.GetInputPort("motor_torque_measured"))
     split = builder.AddNamedSystem("hand_motor_torques", Demultiplexer(len(MOTORS)))
     builder.Connect(servo.GetOutputPort("torque_commanded"), split.get_input_port())
     for i, drive in enumerate(drives):
@@ -223,6 +239,8 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
         "clutch_state": gather("clutch_state", "clutch_state", finger_list, [1] * len(FINGERS)),
         "break_torque": gather("break_torque", "break_torque", finger_list, [1] * len(FINGERS)),
         "slip_memory": gather("slip_memory", "slip_memory", finger_list, [1] * len(FINGERS)),
+        "clutch_state_inferred": servo.GetOutputPort("clutch_state_inferred"),
+        "break_torque_predicted": servo.GetOutputPort("break_torque_predicted"),
     }
     for port_name in ("panic_out", "panic_cause", "panic_trip_time_s"):
         outputs[port_name] = servo.GetOutputPort(port_name)

@@ -106,14 +106,22 @@ class ObjectConfig:
 
 @dataclass(frozen=True)
 class HandConfig:
-    """``mode`` (Fig. 7) and breakaway torque; ``None`` takes the object's defaults."""
+    """``mode`` (Fig. 7) and breakaway torque; ``None`` takes the object's defaults.
+
+    ``break_torque_calibration_error``: σ (a fraction) of the error between the τ_break a
+    reset sets in the clutch and the servo's prediction of it, k · the reset's motor
+    torque; drawn per finger and per reset from the scenario's seed. App. B: τ_break "can
+    be predicted to within 0.5 %" from the motor current at resetting, so 0.005; 0 makes
+    the prediction exact."""
 
     mode: Optional[str] = None
     break_torque_Nm: Optional[float] = None
+    break_torque_calibration_error: float = 0.005
 
     def __post_init__(self):
         if self.mode is not None:
             grasp_mode_palm_angle(self.mode)
+        require_finite_in_range("hand.break_torque_calibration_error", self.break_torque_calibration_error, 0.0, 0.1)
 
 
 @dataclass(frozen=True)

@@ -15,8 +15,9 @@ from hand_drake.grasp.primitives.base import Outcome, Primitive, elapsed
 
 @dataclass(frozen=True)
 class ResetSettings:
-    # The clutches have taken τ_break when each is within this fraction of the target
-    # (the reset predicts τ_break far closer than this, App. B).
+    # The clutches have taken τ_break when the servo's prediction of each (k · the motor
+    # torque it holds on the stops) is within this fraction of the target (App. B's
+    # calibration error, 0.5 %, lies between the prediction and the clutch).
     break_torque_tolerance_fraction: float = 0.01
     # The palm DOF is where the mode approaches within this (palm-DOF rad).
     palm_tolerance_rad: float = 0.05
