@@ -154,6 +154,8 @@ SCENARIO_CASES = [
     ({"program": {"steps": [{"primitive": "reach", "on_failure": "nowhere"}]}},
      r"program\.steps\[0\]\.on_failure must be a step label or 'abort'; got 'nowhere'"),
     ({"faults": {"knock_object_at_s": -1.0}}, r"faults\.knock_object_at_s must be in \[0, 3600\] s"),
+    ({"hand": {"break_torque_calibration_error": -0.005}},
+     r"hand\.break_torque_calibration_error must be in \[0, 0\.1\], got -0\.005"),
     ({"seed": 2**64}, r"seed must be an integer in \[0, 2\^63\)"),
 ]
 

@@ -30,8 +30,16 @@ def test_report_agrees_with_the_logged_signals(default_grasp):
     r, station, context = default_grasp.report, default_grasp.station, default_grasp.simulator.get_context()
     times = [p["t_start"] for p in r["primitives"]] + [r["primitives"][-1]["t_end"]]
     assert all(b >= a for a, b in zip(times, times[1:]))
-    breaks = station.loggers["hand.break_torque"].FindLog(context).data()
-    np.testing.assert_allclose(breaks[:, -1], r["break_torque"], rtol=0.01)
+    # τ_break: the servo's prediction (what the grasp logic used) reached the target within
+    # the reset's 1 % tolerance; the clutches' own are the report's actual values, off the
+    # prediction by the reset's calibration error (σ = 0.5 %, App. B: within 4σ here).
+    predicted = station.loggers["hand.break_torque_predicted"].FindLog(context).data()
+    actual = station.loggers["hand.break_torque"].FindLog(context).data()
+    np.testing.assert_allclose(predicted[:, -1], r["break_torque"], rtol=0.01)
+    np.testing.assert_array_equal(predicted[:, -1], r["break_torque_predicted_Nm"])
+    np.testing.assert_array_equal(actual[:, -1], r["break_torque_actual_Nm"])
+    np.testing.assert_allclose(actual[:, -1], predicted[:, -1], rtol=4 * 0.005)
+    assert np.all(actual[:, -1] != predicted[:, -1]), "the default calibration error is not zero"
     # The squeeze drove every tendon torque to its target (within 5 %) by the end of the squeeze.
     squeeze = next(p for p in r["primitives"] if p["name"] == "squeeze")
     log = station.loggers["hand.tendon_torque_measured"].FindLog(context)

@@ -248,3 +248,45 @@ def test_closing_from_rest_does_not_rewind_or_reset():
     c = constants(0.65, replace(P, breakaway=replace(P.breakaway, reset_dwell_s=5 * H)))
     s, history = run(c, open_finger(c), ToyFinger(c, c.q1_open, c.q2_open), 0.01, 50)
     assert all(state.mode == ENGAGED and state.tau_break == TAU_BREAK for _, state, _ in history)
+
+
+def test_the_reset_s_calibration_error_has_the_stated_distribution_over_200_resets():
+    """App. B: τ_break is predicted from the reset torque "to within 0.5 %". With σ = 0.005
+    each reset (a stay on the open stops that reaches the dwell) sets τ_break = k · τ_reset ·
+    (1 + ε), ε drawn anew per reset: over 200 resets the prediction k · τ_reset is off by a
+    mean ≈ 0 and a standard deviation within 15 % of 0.5 %; the same seed draws the same
+    errors, another finger (or seed) others; σ = 0 gives k · τ_reset exactly."""
+    import numpy as np
+
+    from hand_drake.hand.clutch_state_machine import reset_calibration_error
+
+    sigma, reset_torque = 0.005, 0.02
+
+    def resets(std, seed, count):
+        c = ClutchDriveConstants.from_params(P, H, 0.65, P.breakaway.calibration_k, calibration_error_std=std,
+                                             calibration_seed=seed)
+        s = open_finger(c)
+        finger = ToyFinger(c, c.q1_open, c.q2_open)
+        dwell_steps = int(math.ceil(c.reset_dwell / H)) + 3
+        errors = []
+        for _ in range(count):
+            s, _ = run(c, s, finger, -reset_torque, dwell_steps)  # held on the stops: a reset
+            predicted = c.calibration_k * reset_torque
+            errors.append(s.tau_break / predicted - 1.0)
+            s, _ = run(c, s, finger, 0.0, 1)  # let go: the stay ends
+            assert s.reset_dwell == 0.0
+        return np.array(errors), s
+
+    errors, s = resets(sigma, (0, 0), 200)
+    assert s.reset_count == 200
+    assert abs(errors.mean()) < 3 * sigma / math.sqrt(200)  # ≈ 0: three standard errors
+    assert errors.std(ddof=1) == pytest.approx(sigma, rel=0.15)
+    assert len(set(errors.tolist())) == 200, "a new draw per reset"
+    np.testing.assert_allclose(errors, [reset_calibration_error(sigma, (0, 0), n) for n in range(1, 201)],
+                               rtol=1e-9, atol=1e-12)
+    again, _ = resets(sigma, (0, 0), 5)
+    np.testing.assert_array_equal(again, errors[:5])  # the same seed: the same errors, bit for bit
+    other, _ = resets(sigma, (0, 1), 5)
+    assert not np.any(other == errors[:5])  # another finger
+    exact, _ = resets(0.0, (0, 0), 3)
+    assert np.all(exact == 0.0)  # σ = 0: τ_break = k · τ_reset exactly

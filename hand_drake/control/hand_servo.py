@@ -68,7 +68,8 @@ Outputs (from state, every ``period_s``):
 The reset and τ_break (App. B): no sensor reads τ_break; it is "predicted" from the motor
 current at resetting. When a finger's potentiometers read both joints within
 ``open_stop_tolerance_rad`` of open, its amplifier delivers an opening torque and its
-encoder speed is below ``reset_stall_speed_rad_per_s``, for ``reset_dwell_s``, the servo
+encoder stalled (it moved by at most a count, 0.9 rad/s, in the period), for
+``reset_dwell_s``, the servo
 predicts τ_break = k · the mean delivered torque over the stay (a running mean, exact for a
 constant torque), and keeps updating it while the finger is held there. The force loop's
 Eq. 1 feed-forward uses that prediction; the drive's true τ_break differs from it by the
@@ -91,7 +92,8 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.control.hand_panic import HandPanicLimits, hand_trip_cause
 from hand_drake.control.panic import NOT_TRIPPED_TIME_S, PanicCause, PanicLatch
-from hand_drake.control.slip_inference import TURNING_COUNTS, infer_clutch_state, slip_threshold_rad
+from hand_drake.control.slip_inference import (TURNING_COUNTS, clutch_memory_rad, infer_clutch_state,
+                                               slip_threshold_rad)
 from hand_drake.control.trajectories import MotionLimits, OnlineTrajectory
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.params.hand_servo import HandServoParams
@@ -221,14 +223,16 @@ class HandServo(LeafSystem):
         initial = (p.breakaway_calibration_k * UPennHandParams().breakaway.default_reset_torque_Nm
                    if break_torque_Nm is None
                    else require_finite_in_range("predicted break torque", break_torque_Nm, 0.0, None, unit="N·m"))
-        self._slip_threshold = slip_threshold_rad(p.joint1_ratio, p.encoder_counts_per_rev,
-                                                  potentiometer_resolution_rad, potentiometer_noise_std_rad)
-        self._turning = TURNING_COUNTS * 2.0 * math.pi / p.encoder_counts_per_rev
+        self._slip_thresholds = tuple(slip_threshold_rad(g, p.encoder_counts_per_rev, potentiometer_resolution_rad,
+                                                         potentiometer_noise_std_rad)
+                                      for g in (p.joint1_ratio, p.joint2_ratio))
+        self._count = 2.0 * math.pi / p.encoder_counts_per_rev
+        self._turning = TURNING_COUNTS * self._count
         self._break_predicted = self.DeclareDiscreteState(BasicVector([initial] * NUM_FINGERS))
         self._clutch_inferred = self.DeclareDiscreteState(NUM_FINGERS)
         # Per finger: [time held on the open stops (s), mean delivered torque over the stay
-        # (N·m, opening positive), joint-1 potentiometer at the last update (rad)].
-        self._reset_memo = self.DeclareDiscreteState(3 * NUM_FINGERS)
+        # (N·m, opening positive), joint-1 and joint-2 potentiometers at the last update (rad)].
+        self._reset_memo = self.DeclareDiscreteState(4 * NUM_FINGERS)
         self.DeclareStateOutputPort("break_torque_predicted", self._break_predicted)
         self.DeclareStateOutputPort("clutch_state_inferred", self._clutch_inferred)
         self.DeclarePeriodicDiscreteUpdateEvent(self._period, offset, self._update)
@@ -367,21 +371,26 @@ class HandServo(LeafSystem):
         q1_open, q2_open, tolerance = p.joint1_open_rad, p.joint2_open_rad, p.open_stop_tolerance_rad
         for i in range(NUM_FINGERS):
             q1, q2 = joints[_POT_Q1[i]], joints[_POT_Q1[i] + 1]
-            dwell, mean, q1_last = reset_memo[3 * i:3 * i + 3]
-            if memo[6 * i] >= 0.0:  # not the first update: one period's lag
+            dwell, mean, q1_last, q2_last = reset_memo[4 * i:4 * i + 4]
+            first = memo[6 * i] < 0.0
+            turned = 0.0 if first else angles[i] - memo[6 * i + 4]  # this period's encoder change
+            if not first:
                 inferred[i] = float(infer_clutch_state(
-                    int(inferred[i]), angles[i] - memo[6 * i + 4], q1 - q1_last, joint1_ratio=p.joint1_ratio,
-                    threshold_rad=self._slip_threshold, turning_rad=self._turning))
+                    int(inferred[i]), turned, q1 - q1_last, q2 - q2_last,
+                    clutch_memory_rad(angles[i], q1, q1_open, p.joint1_ratio), joint1_ratio=p.joint1_ratio,
+                    joint2_ratio=p.joint2_ratio, threshold1_rad=self._slip_thresholds[0],
+                    threshold2_rad=self._slip_thresholds[1], turning_rad=self._turning))
             opening = -delivered[i]
-            if (q1 <= q1_open + tolerance and q2 <= q2_open + tolerance and opening > 0.0
-                    and abs(velocity[i]) <= p.reset_stall_speed_rad_per_s):
+            # Stalled: the encoder moved by at most a count this period (0.9 rad/s).
+            if (q1 <= q1_open + tolerance and q2 <= q2_open + tolerance and opening > 0.0 and not first
+                    and abs(turned) <= max(p.reset_stall_speed_rad_per_s * T, self._count + 1e-12)):
                 dwell += T
                 mean += (opening - mean) * (T / dwell)  # a running mean: exact for a constant torque
                 if dwell >= p.reset_dwell_s - 1e-12:
                     break_torques[i] = p.breakaway_calibration_k * mean
             else:
                 dwell = mean = 0.0
-            reset_memo[3 * i:3 * i + 3] = (dwell, mean, q1)
+            reset_memo[4 * i:4 * i + 4] = (dwell, mean, q1, q2)
         if break_torques != before[0]:
             discrete_state.set_value(self._break_predicted, break_torques)
         if inferred != before[1]:

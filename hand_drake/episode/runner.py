@@ -166,9 +166,9 @@ def _break_torques(station, root_context) -> dict:
     """Each finger's τ_break at the end (thumb, finger_a, finger_b; N·m): as the servo
     predicted it at the last reset (what the grasp logic used) and the clutch's own (the
     drive's truth, off by the reset's calibration error)."""
-    out = station.hand_systems.outputs
-    return {"break_torque_predicted_Nm": [float(x) for x in out["break_torque_predicted"].Eval(root_context)],
-            "break_torque_actual_Nm": [float(x) for x in out["break_torque"].Eval(root_context)]}
+    port = station.diagram.GetOutputPort
+    return {"break_torque_predicted_Nm": [float(x) for x in port("hand.break_torque_predicted").Eval(root_context)],
+            "break_torque_actual_Nm": [float(x) for x in port("hand.break_torque").Eval(root_context)]}
 
 
 def _last(records, name, predicate=lambda r: True):
