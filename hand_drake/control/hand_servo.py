@@ -14,7 +14,8 @@ one of four modes (:class:`ServoMode`):
 ``FORCE`` (2)
     setpoint: tendon torque about joint 2 (N·m, App. C's tendon-tension sensor). After
     breakaway Eq. 1 sets the tendon torque from the motor's, so that is fed forward,
-    τ_m = (τ_break/G1 + τ2_ref/G2)/η, and a PI on the tendon error trims it: the motor
+    τ_m = (τ_break/G1 + τ2_ref/G2)/η (τ_break as predicted at the last reset, below), and a
+    PI on the tendon error trims it (and the prediction's calibration error): the motor
     stalls where the tendon torque is the setpoint. The worm is non-backdrivable, so a
     tendon tighter than the setpoint (beyond a small band) is eased by turning the motor
     back: a speed reference proportional to the excess, through the velocity loop. Turning

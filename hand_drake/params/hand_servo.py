@@ -80,8 +80,9 @@ class HandServoParams:
     # The reset as the servo sees it (App. B: τ_break is "a scalar multiple of the motor
     # current applied at resetting"): a finger counts as held on its open stops when both
     # its potentiometers read within the tolerance of open, its motor delivers an opening
-    # torque (the amplifier's current reading) and its encoder speed is below the stall
-    # speed; after the dwell the servo predicts τ_break = k · the mean torque of the stay.
+    # torque (the amplifier's current reading) and its encoder moved by at most a count in
+    # the period (below the stall speed); after the dwell the servo predicts
+    # τ_break = k · the mean torque of the stay.
     # The same numbers as the drive's (params Breakaway, FingerGeometry, Motor).
     breakaway_calibration_k: float = _HAND.breakaway.calibration_k
     reset_dwell_s: float = _HAND.breakaway.reset_dwell_s
