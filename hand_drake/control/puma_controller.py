@@ -54,7 +54,7 @@ from hand_drake.control.arm_command import (DEFAULT_LINE_MAX_ACCELERATION_M_PER_
 from hand_drake.control.arm_panic import arm_stop_time_bound_s, arm_trip_cause
 from hand_drake.control.cartesian_line import CartesianLine, LineReach, extend_reach, joint_reference, start_reach
 from hand_drake.control.panic import PanicCause, PanicLatch
-from hand_drake.control.puma_controller_params import LINE_LIMIT_CLEARANCE_RAD, NUM_JOINTS, PumaControllerParams
+from hand_drake.control.puma_controller_params import NUM_JOINTS, PumaControllerParams, line_limit_margin_rad
 from hand_drake.control.trajectories import KinematicState, PlannerCache
 from hand_drake.errors import InputError
 from hand_drake.transforms import rigid_transform_rows
@@ -137,8 +137,7 @@ class PumaController(LeafSystem):
         self._kd = np.array(params.kd_Nm_s_per_rad)
         self._torque_limit = np.array(params.torque_limit_Nm)
         self.X_ET = np.array(rigid_transform_rows(np.eye(4) if X_ET is None else X_ET, "X_ET"))
-        margin = LINE_LIMIT_CLEARANCE_RAD + (
-            0.0 if params.panic_limits is None else params.panic_limits.joint_limit_margin_rad)
+        margin = line_limit_margin_rad(params)
         self._line_lower, self._line_upper = self._lower + margin, self._upper - margin
 
         self._state_port = self.DeclareVectorInputPort("state_measured", BasicVector(2 * NUM_JOINTS))

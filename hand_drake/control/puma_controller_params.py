@@ -77,3 +77,12 @@ class PumaControllerParams:
                 raise InputError(f"{name} must be finite and > 0, got {value!r}")
         if self.panic_limits is not None and not isinstance(self.panic_limits, ArmPanicLimits):
             raise InputError(f"panic_limits must be an ArmPanicLimits or None, got {self.panic_limits!r}")
+
+
+def line_limit_margin_rad(params: PumaControllerParams) -> float:
+    """How far (rad) inside every joint limit the line mode's followable points stay: the
+    panic line's joint-limit band (none without panic limits) plus
+    ``LINE_LIMIT_CLEARANCE_RAD``. A planner that keeps its poses this far inside never
+    asks for a line the controller cuts short, nor a joint target the panic line trips on."""
+    band = 0.0 if params.panic_limits is None else params.panic_limits.joint_limit_margin_rad
+    return LINE_LIMIT_CLEARANCE_RAD + band

@@ -144,6 +144,10 @@ def _report(station, seq, truth: GroundTruth, sim_time: float, wall: float, *, f
         "object_present": station.object_body is not None,
         "attempts": seq.attempt,
         "approach_angle_deg": seq.approach_angle_deg,
+        # The planned approach of the last attempt: its direction is the base turned by
+        # approach_angle_deg (None when the program planned none).
+        "approach_plan": None if seq.planned is None else {**seq.planned.as_dict(),
+                                                           "base_deg": seq.approach_base_deg},
         "primitives": records,
         "closure": {"stable": closure.get("stable"), "reason": closure.get("reason"),
                     "method": closure.get("method"), "tau": closure.get("tendon_torque_Nm"),

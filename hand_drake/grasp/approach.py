@@ -179,14 +179,16 @@ def _rot_z(angle: float) -> np.ndarray:
 def plan_approach(estimate: ObjectEstimate, mode: str, approach_angle_deg: float, *,
                   X_WA: np.ndarray = np.eye(4), clearance_m: float = 0.04,
                   reach_margin_m: float = 0.02, target_depth_m: float | None = None,
-                  hand: UPennHandParams = UPennHandParams()) -> ApproachPlan:
+                  roll_deg: float = 0.0, hand: UPennHandParams = UPennHandParams()) -> ApproachPlan:
     """The pre-grasp palm pose ``clearance_m`` outside the object's bounding radius (side)
     or above its top (top), facing it, and a reach that may pass the estimate's far side
     (side) or mid-height (top) by ``reach_margin_m``. ``X_WA`` is the arm base's pose (the
     base→object line of the side approach starts at its origin). For a top approach
     whose reach ends at a depth, ``target_depth_m`` is how far below the palm the
     object's top should end (:func:`depth_reach_target_m`): the approach then starts that
-    much higher, and the reach travels ``clearance_m``."""
+    much higher, and the reach travels ``clearance_m``. ``roll_deg`` turns the palm about
+    its normal z_H (a side approach at 180° has y_H down: the same grasp of a standing
+    object, mirrored)."""
     kind = approach_kind(mode)
     phi = math.radians(approach_angle_deg)
     center = np.asarray(estimate.center_W, dtype=float)
@@ -214,6 +216,9 @@ def plan_approach(estimate: ObjectEstimate, mode: str, approach_angle_deg: float
         max_distance = clearance_m + 0.5 * estimate.height_m + reach_margin_m
         if target_depth_m is not None:
             depth_reach = clearance_m
+    if roll_deg:
+        c, s = math.cos(math.radians(roll_deg)), math.sin(math.radians(roll_deg))
+        x_H, y_H = c * x_H + s * y_H, -s * x_H + c * y_H
     # Put the object's centre where this mode's fingers meet (grasp_centre_x_H).
     start = start - x_H * grasp_centre_x_H(mode, hand)
     R[:, 0], R[:, 1], R[:, 2] = x_H, y_H, z_H

@@ -8,12 +8,14 @@ a failure once the attempt limit is reached) and ``goto`` (jump to a label).
 
 The default program is Fig. 20 ("An Algorithm for Grasping Unknown Objects"):
 
+    plan ─ out of reach → end
     attempt:  reset → preshape → approach → reach → flex → closure? ─yes→ squeeze → lift → hold → finish
                                                     no / flex fails ↓
     regrasp:  unflex → retract → next_approach (+5°, Figs. 21–22) → goto attempt
 
-(``preshape`` is ours: the pinch curls its movable fingers before the approach; for the
-other modes it does nothing.)
+(``plan`` and ``preshape`` are ours: before the arm moves the supervisor plans an approach
+the arm can carry out, whose direction the approach angle then turns; the pinch curls its
+movable fingers before the approach, for the other modes preshape does nothing.)
 """
 
 from __future__ import annotations
@@ -79,8 +81,10 @@ class GraspProgram:
 def figure_20_program(*, lift_height_m: float = 0.12, hold_s: float = 1.0, max_attempts: int = 8,
                       approach_angle_step_deg: float = 5.0) -> GraspProgram:
     """The default program: Fig. 20 with a lift and a 1 s hold after the squeeze."""
+    retreat_m = 0.06  # the regrasp's retract back from the object
     return GraspProgram(
         steps=(
+            Step("plan", {"lift_m": lift_height_m, "retreat_m": retreat_m}),
             Step("reset", label="attempt"),
             Step("preshape"),
             Step("approach"),
@@ -92,7 +96,7 @@ def figure_20_program(*, lift_height_m: float = 0.12, hold_s: float = 1.0, max_a
             Step("hold", {"duration_s": hold_s}),
             Step("finish"),
             Step("unflex", label="regrasp"),
-            Step("retract", {"direction": "back", "distance_m": 0.06}),
+            Step("retract", {"direction": "back", "distance_m": retreat_m}),
             Step("next_approach"),
             Step("goto", {"label": "attempt"}),
         ),

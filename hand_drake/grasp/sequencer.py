@@ -56,6 +56,10 @@ class SequencerState:
     attempt: int = 1
     approach_angle_deg: float = 0.0
     plan: object = None  # the current ApproachPlan
+    planned: object = None  # the current attempt's PlannedApproach (approach_planner)
+    planned_motion: object = None  # the ApproachMotion it was checked for
+    # The planned base direction (deg) the approach angle turns; None before the plan.
+    approach_base_deg: float | None = None
     closure: dict | None = None  # the last closure verdict
     contact_points_H: list = field(default_factory=list)  # sensed contacts of every attempt
     records: list = field(default_factory=list)

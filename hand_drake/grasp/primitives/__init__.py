@@ -17,7 +17,8 @@ operations with explicit outcomes, plus the bookkeeping steps that make Fig. 20'
              with which torques (ch. 5, Eq. 6; :mod:`hand_drake.planar`;
              :mod:`hand_drake.grasp.closure` for the other modes)
 
-and ``reset`` (open fully against the stops with τ_reset: sets τ_break = k·τ_reset,
+and ``plan`` (before the arm moves: the approach direction, IK branch and roll that the
+arm can carry out for the whole grasp, or "object out of reach"), ``reset`` (open fully against the stops with τ_reset: sets τ_break = k·τ_reset,
 App. B), ``preshape`` (the mode's pre-grasp finger shape), ``approach`` (joint move to the
 pre-grasp pose of the current approach angle), ``hold`` (keep the grasp for a while,
 watching for slip), ``next_approach`` (approach angle += step, Figs. 21–22), ``move_arm``
@@ -31,12 +32,13 @@ from hand_drake.grasp.primitives.base import Outcome, Primitive
 from hand_drake.grasp.primitives.flex import Flex
 from hand_drake.grasp.primitives.hand import Preshape, Reset, Unflex
 from hand_drake.grasp.primitives.move_arm import MoveArm
+from hand_drake.grasp.primitives.plan import Plan
 from hand_drake.grasp.primitives.program_flow import Finish, Goto, NextApproach
 from hand_drake.grasp.primitives.reach import Reach
 from hand_drake.grasp.primitives.retract import Hold, Retract
 from hand_drake.grasp.primitives.squeeze import Closure, Squeeze
 
-PRIMITIVES = {p.name: p() for p in (Reset, Preshape, Approach, Reach, Flex, Unflex, Closure, Squeeze, Retract, Hold,
+PRIMITIVES = {p.name: p() for p in (Plan, Reset, Preshape, Approach, Reach, Flex, Unflex, Closure, Squeeze, Retract, Hold,
                                      NextApproach, MoveArm, Goto, Finish)}
 
 __all__ = ["PRIMITIVES", "Outcome", "Primitive"]

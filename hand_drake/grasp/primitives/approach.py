@@ -1,17 +1,65 @@
-"""``approach``: the arm brings the palm to the pre-grasp pose of the current approach angle."""
+"""``approach``: the arm brings the palm to the pre-grasp pose of the current approach angle,
+along the approach planned for it (:mod:`hand_drake.grasp.approach_planner`)."""
 
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from hand_drake.control.arm_command import ArmCommand
-from hand_drake.grasp.approach import depth_reach_target_m, flange_target, plan_approach
+from hand_drake.grasp.approach import depth_reach_target_m
+from hand_drake.grasp.approach_planner import ApproachMotion, NoApproach, plan_grasp_approach
 from hand_drake.grasp.primitives.base import Outcome, Primitive, R_AW, elapsed, joint_done, line, line_done
 from hand_drake.grasp.primitives.reach import REACH_STYLES
-from hand_drake.puma.kinematics import UnreachablePoseError, solve_nearest
+
+# Choice: the motion the planner checks when no ``plan`` step said otherwise (the Fig. 20
+# program's lift and regrasp retract).
+DEFAULT_LIFT_M = 0.12
+DEFAULT_RETREAT_M = 0.06
+
+
+def approach_motion(setup, *, safe_height_m: float | None = None, lift_m: float = DEFAULT_LIFT_M,
+                    retreat_m: float = DEFAULT_RETREAT_M) -> ApproachMotion:
+    """What the planner checks after the pre-grasp pose, for ``setup``'s mode: the
+    approach's clearance and depth target (its reach style's), the safe height, the lift
+    and the regrasp's retract (m)."""
+    style = REACH_STYLES[setup.behaviour.reach_until]
+    target_depth = None
+    if style.approach_to_depth:
+        target_depth = depth_reach_target_m(setup.mode, setup.behaviour, setup.estimate, setup.hand)
+    clearance = 0.0 if style.approach_beside_object else setup.settings.approach_clearance_m
+    safe = setup.settings.approach_safe_height_m if safe_height_m is None else float(safe_height_m)
+    return ApproachMotion(clearance_m=clearance, target_depth_m=target_depth, safe_height_m=safe,
+                          lift_m=float(lift_m), retreat_m=float(retreat_m))
+
+
+def plan_attempt(seq, setup, obs, motion: ApproachMotion | None = None):
+    """Plans the approach of the current attempt, before the arm moves for it; returns
+    the :class:`~hand_drake.grasp.approach_planner.PlannedApproach` (also kept in
+    ``seq.planned``) or an :class:`Outcome` that ends the grasp ("object out of reach: …").
+
+    The first plan fixes the base direction: the planned direction less the program's
+    approach angle (``seq.approach_base_deg``). Each attempt then asks for the base turned
+    by the program's approach angle (Fig. 20's 5° steps); where that direction cannot be
+    carried out, the nearest one that can is taken, and ``seq.approach_angle_deg`` says
+    which offset from the base was used."""
+    motion = motion or seq.planned_motion or approach_motion(setup)
+    base = seq.approach_base_deg or 0.0
+    requested = base + seq.approach_angle_deg
+    planned = seq.planned
+    if planned is not None and math.isclose(planned.direction_deg, requested, abs_tol=1e-9) and seq.planned_motion == motion:
+        return planned
+    planned = plan_grasp_approach(setup, requested, obs.arm_q, motion)
+    if isinstance(planned, NoApproach):
+        return Outcome(False, f"object out of reach: {planned.reason}", ends_program=True)
+    if seq.approach_base_deg is None:
+        seq.approach_base_deg = planned.direction_deg - seq.approach_angle_deg
+    seq.approach_angle_deg = planned.direction_deg - seq.approach_base_deg
+    seq.planned, seq.planned_motion, seq.plan = planned, motion, planned.plan
+    return planned
 
 
 @dataclass(frozen=True)
@@ -31,7 +79,7 @@ class Leg(enum.Enum):
 
 @dataclass
 class ApproachMemory:
-    error: str | None  # why the approach cannot be made (the pose is out of reach)
+    error: Outcome | None  # the approach cannot be made (the object is out of reach)
     q_above: np.ndarray | None = None
     rise_m: float = 0.0
     leg: Leg = Leg.JOINT
@@ -42,30 +90,26 @@ class ApproachMemory:
 class Approach(Primitive):
     """Brings the palm to the pre-grasp pose of the current approach angle without
     sweeping through the object: up to a safe height first (when below it), a joint move to
-    the pre-grasp pose raised by ``safe_height_m``, then straight down onto it."""
+    the pre-grasp pose raised by ``safe_height_m``, then straight down onto it. The
+    direction, IK branch and roll are the planned ones (:func:`plan_attempt`); when none
+    can be carried out the grasp ends at once, the arm unmoved."""
 
     name = "approach"
     PARAMS = {"safe_height_m": (0.0, 0.5)}
     Settings = ApproachSettings
 
     def start(self, seq, setup, params, obs):
-        style = REACH_STYLES[setup.behaviour.reach_until]
-        target_depth = None
-        if style.approach_to_depth:
-            target_depth = depth_reach_target_m(setup.mode, setup.behaviour, setup.estimate, setup.hand)
-        clearance = 0.0 if style.approach_beside_object else setup.settings.approach_clearance_m
-        plan = plan_approach(setup.estimate, setup.mode, seq.approach_angle_deg, X_WA=setup.X_WA,
-                             clearance_m=clearance, target_depth_m=target_depth, hand=setup.hand)
-        seq.plan = plan
         rise = float(params.get("safe_height_m", setup.settings.approach_safe_height_m))
-        X_WH_above = plan.X_WH.copy()
+        motion = seq.planned_motion or approach_motion(setup)
+        if motion.safe_height_m != rise:
+            motion = approach_motion(setup, safe_height_m=rise, lift_m=motion.lift_m, retreat_m=motion.retreat_m)
+        planned = plan_attempt(seq, setup, obs, motion)
+        if isinstance(planned, Outcome):
+            return ApproachMemory(planned)
+        X_WH_above = planned.plan.X_WH.copy()
         X_WH_above[2, 3] += rise
-        try:
-            above = solve_nearest(flange_target(X_WH_above, setup.X_WA, setup.hand), setup.q_arm_reference)
-        except UnreachablePoseError as e:
-            return ApproachMemory(f"pre-grasp pose at {seq.approach_angle_deg:g}° is out of reach: {e}")
         palm_z_W = (np.asarray(setup.X_WA) @ obs.X_AH)[2, 3]
-        memory = ApproachMemory(None, q_above=above.q, rise_m=rise, leg_start_s=obs.time_s)
+        memory = ApproachMemory(None, q_above=planned.q_above, rise_m=rise, leg_start_s=obs.time_s)
         if palm_z_W < X_WH_above[2, 3] - self.settings.climb_margin_m:
             # Below the safe height (e.g. just retracted from the object): straight up first.
             memory.leg, memory.line_m = Leg.CLIMB, X_WH_above[2, 3] - palm_z_W
@@ -73,12 +117,12 @@ class Approach(Primitive):
                              setup.settings.approach_speed_m_per_s))
         else:
             memory.leg = Leg.JOINT
-            seq.set_arm(ArmCommand.joint(above.q))
+            seq.set_arm(ArmCommand.joint(planned.q_above))
         return memory
 
     def step(self, seq, setup, params, memory, obs):
         if memory.error:
-            return Outcome(False, memory.error)
+            return memory.error
         if elapsed(seq, obs) > setup.settings.approach_timeout_s:
             return Outcome(False, f"the arm did not reach the pre-grasp pose in time ({memory.leg.value})")
         straight = memory.leg in (Leg.CLIMB, Leg.DESCEND)

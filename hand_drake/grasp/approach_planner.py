@@ -1,0 +1,526 @@
+"""The approach the arm can carry out, planned before it moves.
+
+The supervisor knows the object only by its estimate (ch. 5: its "approximate spatial
+location"). Before the arm moves, :func:`plan_grasp_approach` chooses how to meet it so that
+every motion the grasp program will ask of the arm can be made: none is cut short by the
+PUMA controller's line mode and none trips the panic line.
+
+Search. Candidates are
+
+* the approach direction: for the side approach the azimuth of the palm normal round the
+  standing object, over the whole turn; for the top approach the palm's turn about W's z
+  (:func:`~hand_drake.grasp.approach.plan_approach`'s approach angle in both); in the
+  thesis' 5° steps (Figs. 21–22) from the requested direction;
+* the hand's roll about the palm normal: side approach 0° (y_H up) or 180° (y_H down: the
+  same planar grasp, mirrored); the top approach's roll is its turn;
+* the IK branch at the pre-grasp pose (shoulder/elbow/wrist: the 8 closed-form solutions
+  of :func:`~hand_drake.puma.kinematics.inverse_kinematics`).
+
+Checks, in the order the grasp makes the motions (the first failure names the candidate's
+:class:`Rejection`):
+
+1. the pre-grasp pose;
+2. the pose ``safe_height_m`` above it, the approach's joint-move target, on the same
+   branch;
+3. the joint move there from the arm's present configuration, sampled along the straight
+   line in joint space (the controller's time-synchronised move stays near it);
+4. the straight descent onto the pre-grasp pose;
+5. the reach line(s), to their full length;
+6. the flex's centring moves: the palm at the nominal contact point shifted by
+   ± ``centering_limit_m`` along the mode's centring axis and, for a reach to palm contact,
+   by ``palm_follow_limit_m`` along its normal (the largest moves flex makes);
+7. the lift from the nominal contact point;
+8. the regrasp's retract back from it.
+
+Every configuration of these must
+
+* lie inside the joint limits shrunk by the line mode's margin
+  (:func:`~hand_drake.control.puma_controller_params.line_limit_margin_rad`: the panic
+  line's band plus the line clearance), and every straight leg be *followable* as the
+  controller itself decides (:class:`~hand_drake.control.cartesian_line.CartesianLine`,
+  walked at its ``REACH_SCAN_STEP_M`` with the controller's speed and acceleration
+  limits): on one IK branch, joint rates bounded;
+* keep the wrist away from its singularity: ``|θ5| >= WRIST_SINGULAR_MARGIN_RAD``;
+* keep the arm off the table and the object: every collision shape of the arm's links
+  (the model's own, :data:`~hand_drake.puma.urdf_generator.LINK_SHAPES`) has its lowest
+  point ``TABLE_CLEARANCE_M`` above the table top (the estimate's support plane, taken as
+  unbounded), and, each shape taken as a capsule round its longest axis, stays
+  ``OBJECT_CLEARANCE_M`` outside the object's bounding cylinder (the estimate's radius and
+  height). The hand itself is not checked: the approach's safe height and the reach keep
+  it clear, as before.
+
+Criterion. Among the feasible candidates the plan is the one
+
+1. closest to the requested direction (whole 5° steps), then with the requested roll (0°);
+2. then with the largest joint-limit margin: the least distance of any joint from its
+   limit over every configuration checked;
+3. then with the shortest joint-space move ‖q_above − q_now‖ from the arm's present
+   configuration.
+
+Pure numpy (no pydrake).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hand_drake.control.arm_command import DEFAULT_LINE_MAX_ACCELERATION_M_PER_S2
+from hand_drake.control.cartesian_line import MAX_JOINT_STEP_RAD, REACH_SCAN_STEP_M, CartesianLine
+from hand_drake.control.puma_controller_params import PumaControllerParams, line_limit_margin_rad
+from hand_drake.grasp.approach import (HOOK_CLEARANCE_M, HOOK_HANDLE_DIAMETER_M, ApproachPlan, X_EH, approach_kind,
+                                       flange_target, hook_entry, plan_approach)
+from hand_drake.params.puma560 import PUMA560
+from hand_drake.puma.kinematics import (UnreachablePoseError, dh_frame_poses, inverse_kinematics, nearest_solution,
+                                        solve_nearest)
+from hand_drake.puma.urdf_generator import LINK_SHAPES
+from hand_drake.units import CM, DEG
+
+# The thesis' step of the approach angle (Figs. 21–22), also the search's step.
+SEARCH_STEP_DEG = 5.0
+# Choice: |θ5| at least this far from the wrist singularity (θ5 = 0, where θ4 and θ6 line
+# up): there 1/sin θ5, the gain from orientation rates to θ4, θ6 rates, stays below 6.
+# The top approaches' default poses have |θ5| ≈ 28–38°, the side approach's ≈ 75–100°.
+WRIST_SINGULAR_MARGIN_RAD = 10.0 * DEG
+# Choice: the arm's collision shapes keep this much above the table top and outside the
+# object's bounding cylinder.
+TABLE_CLEARANCE_M = 1.0 * CM
+OBJECT_CLEARANCE_M = 1.0 * CM
+# Choice: the joint move to the approach's start is checked at this many points.
+JOINT_MOVE_SAMPLES = 12
+# Choice: the rolls tried for the side approach, the requested (0°) first.
+SIDE_ROLLS_DEG = (0.0, 180.0)
+# Choice: a joint-space distance (rad) under which two configurations are the same one
+# (the descent's end and the pre-grasp IK).
+SAME_CONFIGURATION_RAD = 1e-3
+
+STAGES = (
+    "at the pre-grasp pose",
+    "at the pose above it",
+    "on the joint move there",
+    "on the way down to the pre-grasp pose",
+    "along the reach line",
+    "during the flex's centring",
+    "along the lift",
+    "along the regrasp's retract",
+)
+PREGRASP, ABOVE, JOINT_MOVE, DESCENT, REACH, FLEX, LIFT, RETREAT = range(len(STAGES))
+
+
+@dataclass(frozen=True)
+class Rejection:
+    """Why a candidate cannot be carried out: what it fails to do (``requirement``, a
+    phrase that completes "no approach direction ...") and where (``stage``, an index
+    into :data:`STAGES`)."""
+
+    stage: int
+    requirement: str
+
+    @property
+    def reason(self) -> str:
+        return f"{self.requirement} {STAGES[self.stage]}"
+
+
+@dataclass(frozen=True)
+class PlannedApproach:
+    """A feasible plan: the pre-grasp ``plan`` (whose ``approach_angle_deg`` is the
+    direction used: from the base→object line for the side approach, from W's x for the
+    top approach), the roll, the IK branch label, the joint-move target ``q_above`` and
+    the pre-grasp configuration (rad), and the criterion's numbers: the least joint-limit
+    margin (rad) over the whole motion and its joint (0-based), the joint-move length
+    (rad)."""
+
+    plan: ApproachPlan
+    direction_deg: float
+    roll_deg: float
+    branch: str
+    q_above: np.ndarray
+    q_pregrasp: np.ndarray
+    min_margin_rad: float
+    margin_joint: int
+    joint_move_rad: float
+
+    def describe(self) -> str:
+        return (f"{self.plan.kind} approach at {self.direction_deg:g}°, roll {self.roll_deg:g}°, "
+                f"{self.branch}; least joint-limit margin {math.degrees(self.min_margin_rad):.1f}° "
+                f"(θ{self.margin_joint + 1})")
+
+    def as_dict(self) -> dict:
+        return {"kind": self.plan.kind, "direction_deg": self.direction_deg, "roll_deg": self.roll_deg,
+                "branch": self.branch, "min_margin_deg": math.degrees(self.min_margin_rad),
+                "margin_joint": self.margin_joint + 1, "joint_move_rad": self.joint_move_rad}
+
+
+@dataclass(frozen=True)
+class NoApproach:
+    """No candidate is feasible; ``reason`` completes "object out of reach: ..."."""
+
+    reason: str
+    rejections: tuple = ()
+
+
+@dataclass(frozen=True)
+class ApproachMotion:
+    """What the grasp will ask of the arm after the pre-grasp pose (the program's and the
+    primitives' numbers): the approach's clearance and depth target (as
+    :func:`~hand_drake.grasp.approach.plan_approach` takes them), the safe height it comes
+    down from, the lift and the regrasp's retract distances (m)."""
+
+    clearance_m: float
+    target_depth_m: float | None = None
+    safe_height_m: float = 0.12
+    lift_m: float = 0.12
+    retreat_m: float = 0.06
+
+
+def _shape_capsules() -> dict:
+    """The collision shapes of links 1–6 as arrays (one row per shape): the DH frame k it
+    is fixed in, its centre, its longest axis (unit) and half-length along it, the radius
+    round that axis (a capsule containing the shape), and a box's half sizes (zeros for a
+    cylinder), all in frame k."""
+    rows = []
+    axes = {"x": 0, "y": 1, "z": 2}
+    for k, shapes in enumerate(LINK_SHAPES, start=1):
+        for shape in shapes:
+            if not shape.collides:
+                continue
+            if shape.kind == "box":
+                half = 0.5 * np.array(shape.size, dtype=float)
+                long = int(np.argmax(half))
+                radius = math.hypot(*[h for i, h in enumerate(half) if i != long])
+                rows.append((k, shape.xyz, np.eye(3)[long], half[long], radius, half, True))
+            else:
+                radius, length = shape.size
+                rows.append((k, shape.xyz, np.eye(3)[axes[shape.axis]], 0.5 * length, radius, np.zeros(3), False))
+    k, centre, axis, half_length, radius, half, box = zip(*rows)
+    return {"frame": np.array(k), "centre": np.array(centre, dtype=float), "axis": np.array(axis),
+            "half_length": np.array(half_length), "radius": np.array(radius), "half": np.array(half),
+            "box": np.array(box)}
+
+
+_CAPSULES = _shape_capsules()
+# Points along each capsule's axis at which it is tested against the object.
+_CAPSULE_SAMPLES = np.linspace(-1.0, 1.0, 5)
+
+
+class _Checker:
+    """The per-configuration and per-line checks for one setup (module docstring)."""
+
+    def __init__(self, setup, controller: PumaControllerParams):
+        self.setup = setup
+        self.X_WA = np.asarray(setup.X_WA, dtype=float)
+        self.X_AW = np.linalg.inv(self.X_WA)
+        self.X_EH = X_EH(setup.hand)
+        margin = line_limit_margin_rad(controller)
+        self.lower = np.array(PUMA560.position_lower_rad)
+        self.upper = np.array(PUMA560.position_upper_rad)
+        self.line_lower, self.line_upper = self.lower + margin, self.upper - margin
+        self.motion_limits = controller.motion_limits
+        e = setup.estimate
+        self.table_z = float(e.center_W[2])
+        self.object_xy = np.array(e.center_W[:2], dtype=float)
+        self.object_top = self.table_z + e.height_m
+        self.object_radius = e.radius_m
+        self._ik_cache = {}
+
+    # --- one configuration ----------------------------------------------------------
+    def configuration(self, q, stage: int, *, object_check: bool = True) -> Rejection | None:
+        q = np.asarray(q)
+        for i in range(6):
+            if q[i] < self.line_lower[i] or q[i] > self.line_upper[i]:
+                return Rejection(stage, f"keeps θ{i + 1} inside its limit margin")
+        if abs(q[4]) < WRIST_SINGULAR_MARGIN_RAD:
+            return Rejection(stage, f"keeps the wrist {math.degrees(WRIST_SINGULAR_MARGIN_RAD):g}° clear of its "
+                                    "singularity (θ5 = 0)")
+        return self.clearance(q, stage, object_check=object_check)
+
+    def clearance(self, q, stage: int, *, object_check: bool = True) -> Rejection | None:
+        """The table and object checks of the arm's shapes at ``q`` (module docstring)."""
+        shapes = _CAPSULES
+        frames = np.stack(dh_frame_poses(q))[shapes["frame"]]
+        R = np.einsum("ij,njk->nik", self.X_WA[:3, :3], frames[:, :3, :3])
+        p = np.einsum("nij,nj->ni", R, shapes["centre"]) + (frames[:, :3, 3] @ self.X_WA[:3, :3].T + self.X_WA[:3, 3])
+        a = np.einsum("nij,nj->ni", R, shapes["axis"])
+        az = np.abs(a[:, 2])
+        lowest = np.where(shapes["box"], p[:, 2] - np.einsum("nj,nj->n", np.abs(R[:, 2, :]), shapes["half"]),
+                          p[:, 2] - shapes["half_length"] * az
+                          - shapes["radius"] * np.sqrt(np.maximum(0.0, 1.0 - az**2)))
+        if np.any(lowest < self.table_z + TABLE_CLEARANCE_M):
+            return Rejection(stage, f"keeps the arm {TABLE_CLEARANCE_M * 100:g} cm above the table")
+        if not object_check:
+            return None
+        points = p[:, None, :] + (_CAPSULE_SAMPLES[None, :, None] * shapes["half_length"][:, None, None]) * a[:, None, :]
+        inflate = (shapes["radius"] + OBJECT_CLEARANCE_M)[:, None]
+        below_top = points[:, :, 2] < self.object_top + inflate
+        inside = np.linalg.norm(points[:, :, :2] - self.object_xy, axis=2) < self.object_radius + inflate
+        if np.any(below_top & inside):
+            return Rejection(stage, f"keeps the arm {OBJECT_CLEARANCE_M * 100:g} cm clear of the object")
+        return None
+
+    def ik(self, X_WH, q_near, stage: int):
+        """The within-limits IK solutions of palm pose ``X_WH`` (fitted nearest
+        ``q_near``), or a Rejection when the pose is out of the arm's reach (kept: every
+        branch of a candidate asks for the same poses)."""
+        key = (np.asarray(X_WH, dtype=float).tobytes(), np.asarray(q_near, dtype=float).tobytes(), stage)
+        if key not in self._ik_cache:
+            self._ik_cache[key] = self._solve(X_WH, q_near, stage)
+        return self._ik_cache[key]
+
+    def _solve(self, X_WH, q_near, stage: int):
+        try:
+            solutions = inverse_kinematics(flange_target(X_WH, self.X_WA, self.setup.hand), q_reference=q_near)
+        except UnreachablePoseError:
+            return Rejection(stage, "puts the palm within the arm's reach")
+        within = [s for s in solutions if s.within_limits]
+        if not within:
+            return Rejection(stage, "finds an IK solution inside the joint limits")
+        return within
+
+    # --- a straight leg ----------------------------------------------------------------
+    def line(self, X_WH_start, direction_W, distance_m, speed_m_per_s, q_start, stage: int, *,
+             object_check_m: float = math.inf):
+        """The configurations along a straight palm line from ``X_WH_start`` (the arm at
+        ``q_start``), as the controller's line mode would follow it; a Rejection where it
+        could not. The object is checked for only the first ``object_check_m`` (a reach
+        stops where the palm meets it)."""
+        X_AH = self.X_AW @ X_WH_start
+        direction_A = self.X_AW[:3, :3] @ np.asarray(direction_W, dtype=float)
+        line = CartesianLine(X_AH, direction_A, self.X_EH, self.line_lower, self.line_upper, self.motion_limits,
+                             speed_m_per_s, DEFAULT_LINE_MAX_ACCELERATION_M_PER_S2)
+        q = line.joint_position(0.0, q_start)
+        if q is None or np.abs(q - q_start).max() > SAME_CONFIGURATION_RAD or line.joint_rates_per_metre(q) is None:
+            return self._diagnose(line, 0.0, q_start, stage)
+        qs = [q]
+        steps = int(math.ceil(distance_m / REACH_SCAN_STEP_M - 1e-9))
+        for n in range(1, steps + 1):
+            s = min(n * REACH_SCAN_STEP_M, distance_m)
+            point = line.followable(s, q)
+            if point is None:
+                return self._diagnose(line, s, q, stage)
+            q = point[0]
+            rejection = self.configuration(q, stage, object_check=s <= object_check_m)
+            if rejection is not None:
+                return rejection
+            qs.append(q)
+        return qs
+
+    def _diagnose(self, line: CartesianLine, s_m: float, q_previous, stage: int) -> Rejection:
+        """Why the line's point at ``s_m`` is not followable."""
+        try:
+            q = np.array(solve_nearest(line.X_AE(s_m), q_previous).q)
+        except UnreachablePoseError:
+            return Rejection(stage, "puts the palm within the arm's reach")
+        for i in range(6):
+            if q[i] < self.line_lower[i] or q[i] > self.line_upper[i]:
+                return Rejection(stage, f"keeps θ{i + 1} inside its limit margin")
+        if np.abs(q - q_previous).max() > MAX_JOINT_STEP_RAD:
+            return Rejection(stage, "stays on one IK branch")
+        return Rejection(stage, "keeps the joint rates within the line mode's limits")
+
+    def margin(self, q) -> tuple:
+        """(least distance of any joint from its limit, rad; that joint)."""
+        distance = np.minimum(np.asarray(q) - self.lower, self.upper - np.asarray(q))
+        j = int(np.argmin(distance))
+        return float(distance[j]), j
+
+
+def _contact_offset_H(setup, plan: ApproachPlan, motion: ApproachMotion):
+    """The reach's legs in H (unit direction, distance m, speed m/s) and the palm's
+    nominal displacement at the end of the reach (where flex, lift and retract start), in
+    H."""
+    st = setup.settings
+    reach = setup.behaviour.reach_until
+    z, x = np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0])
+    if reach == "hook_seat":
+        slide = hook_entry(setup.hand).slide_m
+        rise = 2.0 * HOOK_CLEARANCE_M + HOOK_HANDLE_DIAMETER_M + st.hook_seat_load_m
+        legs = [(x, slide, st.reach_speed_m_per_s), (-z, rise, st.hook_seat_speed_m_per_s)]
+        return legs, slide * x - (2.0 * HOOK_CLEARANCE_M + st.hook_seat_load_m) * z
+    if reach == "depth":
+        return [(z, plan.depth_reach_m, st.reach_speed_m_per_s)], plan.depth_reach_m * z
+    # Palm contact: the reach may run its whole range; it nominally ends on the estimate's
+    # near side, the approach's clearance along.
+    return [(z, plan.max_distance_m, st.reach_speed_m_per_s)], motion.clearance_m * z
+
+
+def _pose_shifted(X_WH, offset_H) -> np.ndarray:
+    X = np.array(X_WH, dtype=float)
+    X[:3, 3] += X[:3, :3] @ np.asarray(offset_H, dtype=float)
+    return X
+
+
+def check_candidate(setup, plan: ApproachPlan, branch: str, q_now, motion: ApproachMotion,
+                    controller: PumaControllerParams = PumaControllerParams(), *, _checker=None):
+    """Checks one candidate (a pre-grasp ``plan`` on IK ``branch``, a label like
+    ``"right/up/noflip"``) for the whole motion (module docstring): a
+    :class:`PlannedApproach` with ``direction_deg`` = the plan's approach angle and roll 0
+    (the caller sets them), or the :class:`Rejection` of the first check it fails.
+
+    The poses where each motion starts and ends are checked first (one IK each), the
+    straight legs between them, point by point, only once they all pass."""
+    c = _checker or _Checker(setup, controller)
+    st = setup.settings
+    q_now = np.asarray(q_now, dtype=float)
+
+    def on_branch(X_WH, q_near, stage, **kw):
+        # The poses' IK is shared by every branch (solved once, nearest q_now); each angle
+        # is then taken in the 2π representation nearest this branch's motion.
+        solutions = c.ik(X_WH, q_now, stage)
+        if isinstance(solutions, Rejection):
+            return solutions
+        mine = [s for s in solutions if s.label == branch]
+        if not mine:
+            return Rejection(stage, "finds an IK solution inside the joint limits on one branch")
+        q = nearest_solution(mine, q_near).as_array()
+        return c.configuration(q, stage, **kw) or q
+
+    # 1., 2. The pre-grasp pose and the approach's joint-move target above it.
+    q_pre = on_branch(plan.X_WH, q_now, PREGRASP)
+    if isinstance(q_pre, Rejection):
+        return q_pre
+    X_WH_above = plan.X_WH.copy()
+    X_WH_above[2, 3] += motion.safe_height_m
+    q_above = on_branch(X_WH_above, q_now, ABOVE)
+    if isinstance(q_above, Rejection):
+        return q_above
+    # The ends of the reach's legs, the nominal contact point, flex's centring moves and
+    # the ends of the lift and the regrasp's retract.
+    legs, contact_H = _contact_offset_H(setup, plan, motion)
+    X = plan.X_WH
+    for direction_H, distance, _ in legs:
+        X = _pose_shifted(X, direction_H * distance)
+        end = on_branch(X, q_pre, REACH, object_check=False)
+        if isinstance(end, Rejection):
+            return end
+    X_contact = _pose_shifted(plan.X_WH, contact_H)
+    q_contact = on_branch(X_contact, q_pre, FLEX)
+    if isinstance(q_contact, Rejection):
+        return q_contact
+    configurations = [q_pre, q_above, q_contact]
+    axis = setup.behaviour.centering_axis
+    shifts = []
+    if axis is not None:
+        unit = np.eye(3)[0 if axis == "x" else 1]
+        shifts += [st.centering_limit_m * unit, -st.centering_limit_m * unit]
+    if setup.behaviour.reach_until == "palm_contact":
+        follow = st.palm_follow_limit_m * np.array([0.0, 0.0, 1.0])
+        shifts += [follow] + [s + follow for s in shifts]
+    for shift in shifts:
+        # Flex moves the arm in joint space to the IK solution nearest its present one.
+        solutions = c.ik(_pose_shifted(X_contact, shift), q_now, FLEX)
+        if isinstance(solutions, Rejection):
+            return solutions
+        solution = nearest_solution(solutions, q_contact)
+        if solution.label != branch:
+            return Rejection(FLEX, "stays on one IK branch")
+        rejection = c.configuration(solution.q, FLEX)
+        if rejection:
+            return rejection
+        configurations.append(np.array(solution.q))
+    after = ((LIFT, np.array([0.0, 0.0, 1.0]), motion.lift_m), (RETREAT, -X_contact[:3, 2], motion.retreat_m))
+    for stage, direction_W, distance in after:
+        X_end = X_contact.copy()
+        X_end[:3, 3] += direction_W * distance
+        end = on_branch(X_end, q_contact, stage)
+        if isinstance(end, Rejection):
+            return end
+    # 3. The joint move to the approach's start (the joint limits hold on the straight
+    # line between two configurations inside them).
+    for t in np.linspace(0.0, 1.0, JOINT_MOVE_SAMPLES)[1:-1]:
+        rejection = c.clearance(q_now + t * (q_above - q_now), JOINT_MOVE)
+        if rejection:
+            return rejection
+    # 5. The reach's legs (the likeliest to fail, so walked first), the object checked
+    # up to the nominal contact.
+    X, q, travelled = plan.X_WH, q_pre, 0.0
+    contact_distance = float(np.linalg.norm(contact_H))
+    for direction_H, distance, speed in legs:
+        qs = c.line(X, plan.X_WH[:3, :3] @ direction_H, distance, speed, q, REACH,
+                    object_check_m=contact_distance - travelled)
+        if isinstance(qs, Rejection):
+            return qs
+        configurations += qs
+        X, q, travelled = _pose_shifted(X, direction_H * distance), qs[-1], travelled + distance
+    # 4. Straight down onto the pre-grasp pose.
+    down = c.line(X_WH_above, [0.0, 0.0, -1.0], motion.safe_height_m, st.approach_speed_m_per_s, q_above, DESCENT)
+    if isinstance(down, Rejection):
+        return down
+    if np.abs(down[-1] - q_pre).max() > SAME_CONFIGURATION_RAD:
+        return Rejection(DESCENT, "stays on one IK branch")
+    configurations += down
+    # 7. The lift, 8. the regrasp's retract.
+    for stage, direction_W, distance in after:
+        qs = c.line(X_contact, direction_W, distance, st.retract_speed_m_per_s, q_contact, stage)
+        if isinstance(qs, Rejection):
+            return qs
+        configurations += qs
+    least, joint = min(c.margin(q) for q in configurations)
+    return PlannedApproach(plan, float(plan.approach_angle_deg), 0.0, branch, q_above, q_pre, least, joint,
+                           float(np.linalg.norm(q_above - q_now)))
+
+
+@dataclass
+class _Search:
+    feasible: list = field(default_factory=list)
+    rejections: list = field(default_factory=list)
+
+
+def plan_grasp_approach(setup, requested_deg: float, q_now, motion: ApproachMotion,
+                        controller: PumaControllerParams = PumaControllerParams(), *,
+                        search_step_deg: float = SEARCH_STEP_DEG) -> PlannedApproach | NoApproach:
+    """The best feasible approach (module docstring: search, checks, criterion) for
+    ``setup`` (a :class:`~hand_drake.grasp.setup.GraspSetup`: mode, estimate, hand, arm
+    base, primitive settings), the requested direction ``requested_deg`` (the approach
+    angle of :func:`~hand_drake.grasp.approach.plan_approach`), the arm at ``q_now`` (rad)
+    and the motion that follows; :class:`NoApproach` when there is none."""
+    checker = _Checker(setup, controller)
+    q_now = np.asarray(q_now, dtype=float)
+    kind = approach_kind(setup.mode)
+    rolls = SIDE_ROLLS_DEG if kind == "side" else (0.0,)
+    search = _Search()
+    half_turn = int(round(180.0 / search_step_deg))
+    for k in range(half_turn + 1):
+        offsets = (0,) if k == 0 else ((k,) if k == half_turn else (k, -k))
+        for roll in rolls:
+            tier = []
+            for sign_k in offsets:
+                direction = requested_deg + sign_k * search_step_deg
+                tier += _candidates(setup, direction, roll, q_now, motion, controller, checker, search)
+            if tier:
+                return max(tier, key=lambda p: (p.min_margin_rad, -p.joint_move_rad))
+    return NoApproach(_summary(search.rejections), tuple(search.rejections))
+
+
+def _candidates(setup, direction_deg, roll_deg, q_now, motion, controller, checker, search) -> list:
+    plan = plan_approach(setup.estimate, setup.mode, direction_deg, X_WA=setup.X_WA, clearance_m=motion.clearance_m,
+                         target_depth_m=motion.target_depth_m, roll_deg=roll_deg, hand=setup.hand)
+    solutions = checker.ik(plan.X_WH, q_now, PREGRASP)
+    if isinstance(solutions, Rejection):
+        search.rejections.append(solutions)
+        return []
+    out = []
+    for solution in solutions:
+        result = check_candidate(setup, plan, solution.label, q_now, motion, controller, _checker=checker)
+        if isinstance(result, Rejection):
+            search.rejections.append(result)
+            continue
+        out.append(PlannedApproach(result.plan, float(direction_deg), float(roll_deg), result.branch, result.q_above,
+                                   result.q_pregrasp, result.min_margin_rad, result.margin_joint,
+                                   result.joint_move_rad))
+    return out
+
+
+def _summary(rejections) -> str:
+    """The reason no candidate is feasible: of the candidates that got furthest, the most
+    common requirement they failed."""
+    if not rejections:
+        return "no approach direction to try"
+    furthest = max(r.stage for r in rejections)
+    at = [r for r in rejections if r.stage == furthest]
+    counts = {}
+    for r in at:
+        counts[r.requirement] = counts.get(r.requirement, 0) + 1
+    requirement = max(counts, key=lambda k: (counts[k], -list(counts).index(k)))
+    return f"no approach direction {Rejection(furthest, requirement).reason}"
