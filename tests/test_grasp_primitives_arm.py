@@ -50,7 +50,10 @@ def test_approach_fails_at_once_for_a_pre_grasp_pose_out_of_reach():
     far = ObjectEstimate((3.0, 0.0, 0.3), 0.12, 0.045, 0.06)
     run = Run("approach", setup=make_setup(estimate=far)).start(observe(0.0))
     outcome = run.step(observe(0.028))
-    assert not outcome.success and outcome.detail.startswith("pre-grasp pose at 0° is out of reach")
+    assert not outcome.success and outcome.ends_program
+    assert outcome.detail == "object out of reach: no approach direction puts the palm within the arm's reach at the " \
+                             "pre-grasp pose"
+    assert run.arm is None  # the arm was never commanded
 
 
 def test_approach_times_out_when_the_arm_never_gets_there():

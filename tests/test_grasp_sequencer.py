@@ -64,6 +64,7 @@ def names(state):
     return [r.name for r in state.records]
 
 
+PLAN = ["plan"]  # instant, before the arm moves
 ATTEMPT = ["reset", "preshape", "approach", "reach", "flex", "closure"]
 REGRASP = ["unflex", "retract", "next_approach", "goto"]
 GRASP = ["squeeze", "retract", "hold", "finish"]
@@ -71,7 +72,7 @@ GRASP = ["squeeze", "retract", "hold", "finish"]
 
 def test_figure_20_regrasps_at_the_next_approach_angle_until_closure_says_yes():
     state = run(figure_20_program(), scripted(closure=[False, False, True]))
-    assert names(state) == ATTEMPT + REGRASP + ATTEMPT + REGRASP + ATTEMPT + GRASP
+    assert names(state) == PLAN + ATTEMPT + REGRASP + ATTEMPT + REGRASP + ATTEMPT + GRASP
     assert state.success and state.reason == "grasp held"
     closures = [r for r in state.records if r.name == "closure"]
     assert [r.outcome for r in closures] == ["failure", "failure", "success"]
@@ -82,14 +83,14 @@ def test_figure_20_regrasps_at_the_next_approach_angle_until_closure_says_yes():
 
 def test_a_failed_flex_regrasps_too():
     state = run(figure_20_program(), scripted(flex=[False]))
-    assert names(state)[:10] == ATTEMPT[:5] + REGRASP + ["reset"]
+    assert names(state)[:11] == PLAN + ATTEMPT[:5] + REGRASP + ["reset"]
     assert state.success and state.attempt == 2
 
 
 def test_the_grasp_fails_once_the_attempts_are_used_up():
     program = figure_20_program(max_attempts=2)
     state = run(program, scripted(closure=[False] * 5), motor_angle=[1.0, 2.0, 3.0, 4.0])
-    assert names(state) == ATTEMPT + REGRASP + ATTEMPT + REGRASP[:3]
+    assert names(state) == PLAN + ATTEMPT + REGRASP + ATTEMPT + REGRASP[:3]
     assert not state.success and state.reason == "next_approach failed: no stable grasp in 2 attempts"
     # A failed grasp stops the arm and holds every motor where it is.
     assert state.arm_command == ArmCommand.stop()
@@ -98,7 +99,7 @@ def test_the_grasp_fails_once_the_attempts_are_used_up():
 
 def test_a_step_without_on_failure_aborts_the_grasp():
     state = run(figure_20_program(), scripted(reach=[False]))
-    assert names(state) == ATTEMPT[:4]
+    assert names(state) == PLAN + ATTEMPT[:4]
     assert not state.success and state.reason == "reach failed: scripted no"
 
 
@@ -156,9 +157,10 @@ def test_a_panic_ends_the_grasp_at_once():
 def test_the_state_clones_deeply_so_a_cloned_context_runs_the_same_program():
     sequencer = Sequencer(figure_20_program(), make_setup(), scripted())
     state = sequencer.initial_state(ArmCommand.stop())
-    sequencer.tick(state, observe(0.0))
-    clone = state.clone()
+    sequencer.tick(state, observe(0.0))  # the plan, then the reset starts on the next tick
     sequencer.tick(state, observe(TICK_S))
-    assert [r.name for r in state.records] == ["reset"] and clone.records == []
-    sequencer.tick(clone, observe(TICK_S))
+    clone = state.clone()
+    sequencer.tick(state, observe(2 * TICK_S))
+    assert names(state) == PLAN + ["reset"] and names(clone) == PLAN
+    sequencer.tick(clone, observe(2 * TICK_S))
     assert clone.records == state.records and clone.pc == state.pc

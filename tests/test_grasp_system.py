@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from hand_drake.episode.runner import LIFT_REQUIRED_M, SLIP_LIMIT_M, run_episode
+from hand_drake.puma.named_poses import named_pose
 from hand_drake.station.scenario import Scenario, with_overrides
 
 pytestmark = pytest.mark.slow
@@ -22,7 +23,10 @@ def test_default_cylindrical_grasp_lifts_and_holds(default_grasp):
     assert r["object_slip_m"] < SLIP_LIMIT_M
     assert r["closure"]["stable"] and r["closure"]["method"] == "eq6"
     names = [p["name"] for p in r["primitives"]]
-    assert names == ["reset", "preshape", "approach", "reach", "flex", "closure", "squeeze", "retract", "hold", "finish"]
+    assert names == ["plan", "reset", "preshape", "approach", "reach", "flex", "closure", "squeeze", "retract", "hold",
+                     "finish"]
+    # The can at its default spot is met along the line from the arm's base.
+    assert r["approach_plan"]["direction_deg"] == 0.0 and r["approach_plan"]["roll_deg"] == 0.0
     assert r["hold_s"] >= 1.0 - 0.03
 
 
@@ -51,21 +55,51 @@ def test_no_object_makes_reach_fail_cleanly():
     assert r["sim_time_s"] < 15.0
 
 
-def test_a_reach_line_the_arm_cannot_follow_fails_with_that_reason():
-    # The can at x = 0.5907 m (trial 38 of a seed-0 campaign round the earlier 0.60 m
-    # default) puts the wrist's θ5 at 97° at the pre-grasp pose, inside the line's margin
-    # from its ±100° limit, so the PUMA controller cannot start the reach line. The reach
-    # says so (it used to end as "met nothing") and the arm is left at rest.
-    scenario = with_overrides(Scenario(), object={"xy_m": [0.5906665311372128, 0.0006542457708274396],
-                                                  "yaw_deg": 4.843232247141833})
+def _arm_speed(result) -> float:
+    plant = result.station.plant
+    v = plant.GetVelocities(plant.GetMyContextFromRoot(result.simulator.get_context()), result.station.puma)
+    return float(np.abs(v).max())
+
+
+def test_the_can_where_the_radial_reach_line_was_unfollowable_is_held():
+    # The can at x = 0.59 m (round trial 38 of a seed-0 campaign round the earlier 0.60 m
+    # default): met radially, the wrist's θ5 is 97° at the pre-grasp pose, inside the line
+    # mode's margin from its ±100° limit, and the reach could not even start ("reach failed:
+    # the arm cannot follow the reach line beyond 0.000 m"). The planner turns the approach
+    # off the radial line to where the whole grasp keeps θ5 clear of the margin.
+    result = run_episode(with_overrides(Scenario(), object={"xy_m": [0.59, 0.0], "yaw_deg": 5.0}))
+    r = result.report
+    assert r["success"], r["failure_reason"]
+    assert r["approach_plan"]["direction_deg"] != 0.0
+    assert r["lift_height_m"] >= LIFT_REQUIRED_M and r["object_slip_m"] < SLIP_LIMIT_M
+
+
+@pytest.mark.parametrize("xy", [(0.52, 0.0), (0.55, -0.12)])
+def test_a_can_near_the_robot_is_held(xy):
+    # Nearer the base than ≈ 0.60 m no radial approach keeps θ5 inside its margin; such
+    # placements used to trip the panic line or fail their reach.
+    r = run_episode(with_overrides(Scenario(), object={"xy_m": list(xy)})).report
+    assert r["success"], r["failure_reason"]
+    assert r["attempts"] == 1
+    assert r["lift_height_m"] >= LIFT_REQUIRED_M and r["object_slip_m"] < SLIP_LIMIT_M
+    assert r["approach_plan"]["min_margin_deg"] >= 3.0
+
+
+def test_a_can_beyond_the_arms_reach_fails_at_once_and_the_arm_never_moves():
+    # A table 2.4 m long carries the can 1.2 m from the base, beyond the PUMA's reach.
+    scenario = with_overrides(Scenario(), table={"top_center_xyz_m": [1.0, 0.0, 0.30], "size_xy_m": [1.4, 0.8]},
+                              object={"xy_m": [1.2, 0.0]})
     result = run_episode(scenario)
     r = result.report
     assert not r["success"]
-    assert r["failure_reason"].startswith("reach failed: the arm cannot follow the reach line beyond 0.000 m")
-    assert [p["name"] for p in r["primitives"]][-1] == "reach"
+    assert r["failure_reason"].startswith("object out of reach: no approach direction puts the palm within the "
+                                          "arm's reach")
+    assert [p["name"] for p in r["primitives"]] == ["plan"]
+    assert r["sim_time_s"] < 0.2
+    assert _arm_speed(result) < 1e-3
     plant = result.station.plant
-    v = plant.GetVelocities(plant.GetMyContextFromRoot(result.simulator.get_context()), result.station.puma)
-    assert np.abs(v).max() < 0.01
+    q = plant.GetPositions(plant.GetMyContextFromRoot(result.simulator.get_context()), result.station.puma)
+    np.testing.assert_allclose(q, named_pose(scenario.arm.initial_pose), atol=1e-3)
 
 
 @pytest.fixture(scope="module")

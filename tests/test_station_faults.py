@@ -49,7 +49,7 @@ def test_a_weak_motor_is_found_by_the_reset_and_the_grasp_aborts():
     report = _assert_survived_and_reported(result)
     assert report["failure_reason"].startswith("reset failed: breakaway torques [0.24, 0.24, 0.24] N·m did not "
                                                "reach 0.800 N·m")
-    assert [p["name"] for p in report["primitives"]] == ["reset"]
+    assert [p["name"] for p in report["primitives"]] == ["plan", "reset"]
 
 
 def test_an_arm_move_into_the_table_trips_the_panic_line():
@@ -84,14 +84,14 @@ def test_a_dead_palm_array_ends_the_reach_as_a_bounded_failure():
     result = _episode({"faults": {"tactile_dead": True}})
     report = _assert_survived_and_reported(result)
     assert report["failure_reason"].startswith("reach failed: reach met nothing within")
-    assert [p["name"] for p in report["primitives"]] == ["reset", "preshape", "approach", "reach"]
+    assert [p["name"] for p in report["primitives"]] == ["plan", "reset", "preshape", "approach", "reach"]
 
 
 @pytest.mark.slow
 def test_encoder_noise_is_survived():
     result = _episode({"faults": {"encoder_noise_counts": 2.0}})
     report = _assert_survived_and_reported(result)
-    assert report["primitives"][0]["name"] == "reset"
+    assert [p["name"] for p in report["primitives"][:2]] == ["plan", "reset"]
     # The noise reaches the servo and the supervisor: the exported reading is off the
     # encoders' own by whole counts.
     station, context = result.station, result.simulator.get_context()

@@ -205,8 +205,9 @@ _CAPSULES = _shape_capsules()
 _CAPSULE_SAMPLES = np.linspace(-1.0, 1.0, 5)
 
 
-class _Checker:
-    """The per-configuration and per-line checks for one setup (module docstring)."""
+class MotionChecker:
+    """The checks of one setup's configurations and straight legs (module docstring);
+    each returns None (or the configurations) when it passes, else a :class:`Rejection`."""
 
     def __init__(self, setup, controller: PumaControllerParams):
         self.setup = setup
@@ -360,7 +361,7 @@ def check_candidate(setup, plan: ApproachPlan, branch: str, q_now, motion: Appro
 
     The poses where each motion starts and ends are checked first (one IK each), the
     straight legs between them, point by point, only once they all pass."""
-    c = _checker or _Checker(setup, controller)
+    c = _checker or MotionChecker(setup, controller)
     st = setup.settings
     q_now = np.asarray(q_now, dtype=float)
 
@@ -475,7 +476,7 @@ def plan_grasp_approach(setup, requested_deg: float, q_now, motion: ApproachMoti
     base, primitive settings), the requested direction ``requested_deg`` (the approach
     angle of :func:`~hand_drake.grasp.approach.plan_approach`), the arm at ``q_now`` (rad)
     and the motion that follows; :class:`NoApproach` when there is none."""
-    checker = _Checker(setup, controller)
+    checker = MotionChecker(setup, controller)
     q_now = np.asarray(q_now, dtype=float)
     kind = approach_kind(setup.mode)
     rolls = SIDE_ROLLS_DEG if kind == "side" else (0.0,)
@@ -489,8 +490,22 @@ def plan_grasp_approach(setup, requested_deg: float, q_now, motion: ApproachMoti
                 direction = requested_deg + sign_k * search_step_deg
                 tier += _candidates(setup, direction, roll, q_now, motion, controller, checker, search)
             if tier:
-                return max(tier, key=lambda p: (p.min_margin_rad, -p.joint_move_rad))
+                return best_plan(tier, requested_deg, search_step_deg)
     return NoApproach(_summary(search.rejections), tuple(search.rejections))
+
+
+def criterion(planned: PlannedApproach, requested_deg: float, search_step_deg: float = SEARCH_STEP_DEG) -> tuple:
+    """The sort key of the plan's criterion (module docstring), smaller is better: the
+    direction's distance from the requested one in whole steps, the roll's from 0°, the
+    negated least joint-limit margin, the joint-move length."""
+    turn = abs(math.remainder(planned.direction_deg - requested_deg, 360.0))
+    return (round(turn / search_step_deg), abs(math.remainder(planned.roll_deg, 360.0)) > 1e-9,
+            -planned.min_margin_rad, planned.joint_move_rad)
+
+
+def best_plan(feasible, requested_deg: float, search_step_deg: float = SEARCH_STEP_DEG) -> PlannedApproach:
+    """The best of the ``feasible`` plans by :func:`criterion`."""
+    return min(feasible, key=lambda p: criterion(p, requested_deg, search_step_deg))
 
 
 def _candidates(setup, direction_deg, roll_deg, q_now, motion, controller, checker, search) -> list:
