@@ -18,7 +18,9 @@ def test_a_tiny_station_vs_physics_benchmark_writes_a_well_formed_report(tmp_pat
     assert report["sim_time_s"] == 0.02 and floor["steps"] == round(0.02 / report["plant_time_step_s"])
     assert station["wall_per_sim_s"] > 0 and floor["wall_per_sim_s"] > 0
     assert report["ratio"] == pytest.approx(station["wall_per_sim_s"] / floor["wall_per_sim_s"])
-    assert station["primitive_at_end"] == "reset", "the program starts with the clutch reset"
+    # The program starts by planning the approach (instant); the clutch reset follows on
+    # the next supervisor tick, at 28 ms.
+    assert station["primitive_at_end"] == "plan", "the program starts with the approach plan"
 
 
 def test_bad_station_vs_physics_arguments_exit_2(capsys):

@@ -148,3 +148,35 @@ def test_a_side_approach_rolled_half_a_turn_has_its_fingers_mirrored():
     np.testing.assert_allclose(rolled.X_WH[:3, 2], plan.X_WH[:3, 2], atol=1e-12)
     np.testing.assert_allclose(rolled.X_WH[:3, :2], -plan.X_WH[:3, :2], atol=1e-12)
     assert rolled.X_WH[2, 1] == pytest.approx(-1.0)  # y_H down
+
+
+def test_the_approach_angle_turns_the_planned_base_and_passes_over_directions_the_arm_cannot_take():
+    from hand_drake.grasp.primitives.approach import plan_attempt
+    from hand_drake.grasp.sequencer import SequencerState
+    from tests.grasp_synthetic import observe
+
+    setup = make_setup(estimate=can(0.52))
+    seq = SequencerState()
+    first = plan_attempt(seq, setup, observe(0.0), approach_motion(setup))
+    assert seq.approach_base_deg == first.direction_deg != 0.0 and seq.approach_angle_deg == 0.0
+    seq.approach_angle_deg = 5.0  # next_approach: Fig. 20's 5° step
+    again = plan_attempt(seq, setup, observe(0.0))
+    # The base turned by the program's angle; the angles between were passed over because
+    # the arm cannot carry them out.
+    assert again.direction_deg == pytest.approx(seq.approach_base_deg + seq.approach_angle_deg)
+    assert seq.approach_angle_deg >= 5.0 and seq.approach_angle_deg % 5.0 == 0.0
+    for angle in np.arange(5.0, seq.approach_angle_deg, 5.0):
+        skipped = plan_grasp_approach(setup, seq.approach_base_deg + angle, Q_READY, approach_motion(setup),
+                                      max_offset_steps=0)
+        assert isinstance(skipped, NoApproach)
+
+
+def test_at_the_default_spot_the_approach_angle_is_the_thesis_offset_from_the_radial_line():
+    from hand_drake.grasp.primitives.approach import plan_attempt
+    from hand_drake.grasp.sequencer import SequencerState
+    from tests.grasp_synthetic import observe
+
+    seq = SequencerState()
+    plan_attempt(seq, make_setup(), observe(0.0))
+    seq.approach_angle_deg = 5.0
+    assert plan_attempt(seq, make_setup(), observe(0.0)).direction_deg == 5.0 and seq.approach_angle_deg == 5.0

@@ -470,18 +470,23 @@ class _Search:
 
 def plan_grasp_approach(setup, requested_deg: float, q_now, motion: ApproachMotion,
                         controller: PumaControllerParams = PumaControllerParams(), *,
-                        search_step_deg: float = SEARCH_STEP_DEG) -> PlannedApproach | NoApproach:
+                        search_step_deg: float = SEARCH_STEP_DEG,
+                        max_offset_steps: int | None = None) -> PlannedApproach | NoApproach:
     """The best feasible approach (module docstring: search, checks, criterion) for
     ``setup`` (a :class:`~hand_drake.grasp.setup.GraspSetup`: mode, estimate, hand, arm
     base, primitive settings), the requested direction ``requested_deg`` (the approach
     angle of :func:`~hand_drake.grasp.approach.plan_approach`), the arm at ``q_now`` (rad)
-    and the motion that follows; :class:`NoApproach` when there is none."""
+    and the motion that follows; :class:`NoApproach` when there is none. The directions
+    tried lie within ``max_offset_steps`` steps of the requested one (None: the whole
+    turn; 0: the requested direction alone, at either roll)."""
     checker = MotionChecker(setup, controller)
     q_now = np.asarray(q_now, dtype=float)
     kind = approach_kind(setup.mode)
     rolls = SIDE_ROLLS_DEG if kind == "side" else (0.0,)
     search = _Search()
     half_turn = int(round(180.0 / search_step_deg))
+    if max_offset_steps is not None:
+        half_turn = min(half_turn, int(max_offset_steps))
     for k in range(half_turn + 1):
         offsets = (0,) if k == 0 else ((k,) if k == half_turn else (k, -k))
         for roll in rolls:

@@ -41,23 +41,36 @@ def plan_attempt(seq, setup, obs, motion: ApproachMotion | None = None):
     the :class:`~hand_drake.grasp.approach_planner.PlannedApproach` (also kept in
     ``seq.planned``) or an :class:`Outcome` that ends the grasp ("object out of reach: …").
 
-    The first plan fixes the base direction: the planned direction less the program's
-    approach angle (``seq.approach_base_deg``). Each attempt then asks for the base turned
-    by the program's approach angle (Fig. 20's 5° steps); where that direction cannot be
-    carried out, the nearest one that can is taken, and ``seq.approach_angle_deg`` says
-    which offset from the base was used."""
+    The first plan takes the feasible direction nearest the program's approach angle
+    (from the base→object line, or W's x for a top approach) and fixes the base direction
+    that angle turns: the planned direction less the angle (``seq.approach_base_deg``).
+    A regrasp then asks for the base turned by the program's approach angle (Fig. 20's
+    5° steps); a direction the arm cannot carry out is passed over, the angle going on in
+    the program's steps until one can (at most a whole turn), and
+    ``seq.approach_angle_deg`` says which was used."""
     motion = motion or seq.planned_motion or approach_motion(setup)
-    base = seq.approach_base_deg or 0.0
-    requested = base + seq.approach_angle_deg
-    planned = seq.planned
-    if planned is not None and math.isclose(planned.direction_deg, requested, abs_tol=1e-9) and seq.planned_motion == motion:
-        return planned
-    planned = plan_grasp_approach(setup, requested, obs.arm_q, motion)
-    if isinstance(planned, NoApproach):
-        return Outcome(False, f"object out of reach: {planned.reason}", ends_program=True)
     if seq.approach_base_deg is None:
+        planned = plan_grasp_approach(setup, seq.approach_angle_deg, obs.arm_q, motion)
+        if isinstance(planned, NoApproach):
+            return Outcome(False, f"object out of reach: {planned.reason}", ends_program=True)
         seq.approach_base_deg = planned.direction_deg - seq.approach_angle_deg
-    seq.approach_angle_deg = planned.direction_deg - seq.approach_base_deg
+        return _keep(seq, planned, motion)
+    step = setup.approach_angle_step_deg
+    tries = 1 if step == 0.0 else int(math.ceil(360.0 / abs(step)))
+    for _ in range(tries):
+        requested = seq.approach_base_deg + seq.approach_angle_deg
+        planned = seq.planned
+        if not (planned is not None and seq.planned_motion == motion
+                and math.isclose(planned.direction_deg, requested, abs_tol=1e-9)):
+            planned = plan_grasp_approach(setup, requested, obs.arm_q, motion, max_offset_steps=0)
+        if not isinstance(planned, NoApproach):
+            return _keep(seq, planned, motion)
+        seq.approach_angle_deg += step
+    return Outcome(False, f"object out of reach: {planned.reason} at any approach angle in "
+                          f"{step:g}° steps from the base direction", ends_program=True)
+
+
+def _keep(seq, planned, motion):
     seq.planned, seq.planned_motion, seq.plan = planned, motion, planned.plan
     return planned
 
