@@ -252,7 +252,8 @@ class MotionChecker:
             return Rejection(stage, f"keeps the arm {TABLE_CLEARANCE_M * 100:g} cm above the table")
         if not object_check:
             return None
-        points = p[:, None, :] + (_CAPSULE_SAMPLES[None, :, None] * shapes["half_length"][:, None, None]) * a[:, None, :]
+        along = _CAPSULE_SAMPLES[None, :, None] * shapes["half_length"][:, None, None]
+        points = p[:, None, :] + along * a[:, None, :]
         inflate = (shapes["radius"] + OBJECT_CLEARANCE_M)[:, None]
         below_top = points[:, :, 2] < self.object_top + inflate
         inside = np.linalg.norm(points[:, :, :2] - self.object_xy, axis=2) < self.object_radius + inflate
@@ -533,8 +534,8 @@ def _candidates(setup, direction_deg, roll_deg, q_now, motion, controller, check
 
 
 def _summary(rejections) -> str:
-    """The reason no candidate is feasible: of the candidates that got furthest, the most
-    common requirement they failed."""
+    """The reason no candidate is feasible: of the candidates rejected at the latest stage
+    of the motion (:data:`STAGES`), the requirement most of them failed."""
     if not rejections:
         return "no approach direction to try"
     furthest = max(r.stage for r in rejections)
