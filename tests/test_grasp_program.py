@@ -11,10 +11,8 @@ def test_figure_20_structure():
     names = [s.primitive for s in p.steps]
     assert names[:10] == ["plan", "reset", "preshape", "approach", "reach", "flex", "closure", "squeeze", "retract",
                           "hold"]
-    # The plan checks the lift and the regrasp's retract the program makes.
-    lift = p.steps[names.index("retract")].params["distance_m"]
-    back = p.steps[p.index_of("regrasp") + 1].params["distance_m"]
-    assert p.steps[0].params == {"lift_m": lift, "retreat_m": back}
+    # The plan checks the lift the program makes.
+    assert p.steps[0].params == {"lift_m": p.steps[names.index("retract")].params["distance_m"]}
     closure = p.steps[names.index("closure")]
     assert p.steps[p.index_of(closure.on_failure)].primitive == "unflex"
     assert p.steps[-1].primitive == "goto" and p.steps[-1].params["label"] == "attempt"

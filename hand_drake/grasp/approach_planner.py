@@ -29,8 +29,10 @@ Checks, in the order the grasp makes the motions (the first failure names the ca
 6. the flex's centring moves: the palm at the nominal contact point shifted by
    ± ``centering_limit_m`` along the mode's centring axis and, for a reach to palm contact,
    by ``palm_follow_limit_m`` along its normal (the largest moves flex makes);
-7. the lift from the nominal contact point;
-8. the regrasp's retract back from it.
+7. the lift from the nominal contact point.
+
+(The regrasp's retract back from the object is not required: where it would enter the
+margin the line mode stops it at its last followable point, which ends the retract.)
 
 Every configuration of these must
 
@@ -51,7 +53,8 @@ Every configuration of these must
 
 Criterion. Among the feasible candidates the plan is the one
 
-1. closest to the requested direction (whole 5° steps), then with the requested roll (0°);
+1. with the hand's usual roll (0°, y_H up) if any direction allows it, then closest to the
+   requested direction (whole 5° steps);
 2. then with the largest joint-limit margin: the least distance of any joint from its
    limit over every configuration checked;
 3. then with the shortest joint-space move ‖q_above − q_now‖ from the arm's present
@@ -104,9 +107,8 @@ STAGES = (
     "along the reach line",
     "during the flex's centring",
     "along the lift",
-    "along the regrasp's retract",
 )
-PREGRASP, ABOVE, JOINT_MOVE, DESCENT, REACH, FLEX, LIFT, RETREAT = range(len(STAGES))
+PREGRASP, ABOVE, JOINT_MOVE, DESCENT, REACH, FLEX, LIFT = range(len(STAGES))
 
 
 @dataclass(frozen=True)
@@ -166,13 +168,12 @@ class ApproachMotion:
     """What the grasp will ask of the arm after the pre-grasp pose (the program's and the
     primitives' numbers): the approach's clearance and depth target (as
     :func:`~hand_drake.grasp.approach.plan_approach` takes them), the safe height it comes
-    down from, the lift and the regrasp's retract distances (m)."""
+    down from and the lift (m)."""
 
     clearance_m: float
     target_depth_m: float | None = None
     safe_height_m: float = 0.12
     lift_m: float = 0.12
-    retreat_m: float = 0.06
 
 
 def _shape_capsules() -> dict:
@@ -421,7 +422,7 @@ def check_candidate(setup, plan: ApproachPlan, branch: str, q_now, motion: Appro
         if rejection:
             return rejection
         configurations.append(np.array(solution.q))
-    after = ((LIFT, np.array([0.0, 0.0, 1.0]), motion.lift_m), (RETREAT, -X_contact[:3, 2], motion.retreat_m))
+    after = ((LIFT, np.array([0.0, 0.0, 1.0]), motion.lift_m),)
     for stage, direction_W, distance in after:
         X_end = X_contact.copy()
         X_end[:3, 3] += direction_W * distance
@@ -452,7 +453,7 @@ def check_candidate(setup, plan: ApproachPlan, branch: str, q_now, motion: Appro
     if np.abs(down[-1] - q_pre).max() > SAME_CONFIGURATION_RAD:
         return Rejection(DESCENT, "stays on one IK branch")
     configurations += down
-    # 7. The lift, 8. the regrasp's retract.
+    # 7. The lift.
     for stage, direction_W, distance in after:
         qs = c.line(X_contact, direction_W, distance, st.retract_speed_m_per_s, q_contact, stage)
         if isinstance(qs, Rejection):
@@ -471,26 +472,27 @@ class _Search:
 
 def plan_grasp_approach(setup, requested_deg: float, q_now, motion: ApproachMotion,
                         controller: PumaControllerParams = PumaControllerParams(), *,
-                        search_step_deg: float = SEARCH_STEP_DEG,
-                        max_offset_steps: int | None = None) -> PlannedApproach | NoApproach:
+                        search_step_deg: float = SEARCH_STEP_DEG, max_offset_steps: int | None = None,
+                        rolls_deg: tuple | None = None) -> PlannedApproach | NoApproach:
     """The best feasible approach (module docstring: search, checks, criterion) for
     ``setup`` (a :class:`~hand_drake.grasp.setup.GraspSetup`: mode, estimate, hand, arm
     base, primitive settings), the requested direction ``requested_deg`` (the approach
     angle of :func:`~hand_drake.grasp.approach.plan_approach`), the arm at ``q_now`` (rad)
     and the motion that follows; :class:`NoApproach` when there is none. The directions
     tried lie within ``max_offset_steps`` steps of the requested one (None: the whole
-    turn; 0: the requested direction alone, at either roll)."""
+    turn; 0: the requested direction alone), at the rolls ``rolls_deg`` (None: the
+    approach kind's, :data:`SIDE_ROLLS_DEG` for the side approach)."""
     checker = MotionChecker(setup, controller)
     q_now = np.asarray(q_now, dtype=float)
     kind = approach_kind(setup.mode)
-    rolls = SIDE_ROLLS_DEG if kind == "side" else (0.0,)
+    rolls = (SIDE_ROLLS_DEG if kind == "side" else (0.0,)) if rolls_deg is None else tuple(rolls_deg)
     search = _Search()
     half_turn = int(round(180.0 / search_step_deg))
     if max_offset_steps is not None:
         half_turn = min(half_turn, int(max_offset_steps))
-    for k in range(half_turn + 1):
-        offsets = (0,) if k == 0 else ((k,) if k == half_turn else (k, -k))
-        for roll in rolls:
+    for roll in rolls:
+        for k in range(half_turn + 1):
+            offsets = (0,) if k == 0 else ((k,) if k == half_turn else (k, -k))
             tier = []
             for sign_k in offsets:
                 direction = requested_deg + sign_k * search_step_deg
@@ -501,11 +503,11 @@ def plan_grasp_approach(setup, requested_deg: float, q_now, motion: ApproachMoti
 
 
 def criterion(planned: PlannedApproach, requested_deg: float, search_step_deg: float = SEARCH_STEP_DEG) -> tuple:
-    """The sort key of the plan's criterion (module docstring), smaller is better: the
-    direction's distance from the requested one in whole steps, the roll's from 0°, the
+    """The sort key of the plan's criterion (module docstring), smaller is better: a roll
+    other than 0°, the direction's distance from the requested one in whole steps, the
     negated least joint-limit margin, the joint-move length."""
     turn = abs(math.remainder(planned.direction_deg - requested_deg, 360.0))
-    return (round(turn / search_step_deg), abs(math.remainder(planned.roll_deg, 360.0)) > 1e-9,
+    return (abs(math.remainder(planned.roll_deg, 360.0)) > 1e-9, round(turn / search_step_deg),
             -planned.min_margin_rad, planned.joint_move_rad)
 
 

@@ -81,10 +81,9 @@ class GraspProgram:
 def figure_20_program(*, lift_height_m: float = 0.12, hold_s: float = 1.0, max_attempts: int = 8,
                       approach_angle_step_deg: float = 5.0) -> GraspProgram:
     """The default program: Fig. 20 with a lift and a 1 s hold after the squeeze."""
-    retreat_m = 0.06  # the regrasp's retract back from the object
     return GraspProgram(
         steps=(
-            Step("plan", {"lift_m": lift_height_m, "retreat_m": retreat_m}),
+            Step("plan", {"lift_m": lift_height_m}),
             Step("reset", label="attempt"),
             Step("preshape"),
             Step("approach"),
@@ -96,7 +95,7 @@ def figure_20_program(*, lift_height_m: float = 0.12, hold_s: float = 1.0, max_a
             Step("hold", {"duration_s": hold_s}),
             Step("finish"),
             Step("unflex", label="regrasp"),
-            Step("retract", {"direction": "back", "distance_m": retreat_m}),
+            Step("retract", {"direction": "back", "distance_m": 0.06}),
             Step("next_approach"),
             Step("goto", {"label": "attempt"}),
         ),

@@ -15,17 +15,15 @@ from hand_drake.grasp.approach_planner import ApproachMotion, NoApproach, plan_g
 from hand_drake.grasp.primitives.base import Outcome, Primitive, R_AW, elapsed, joint_done, line, line_done
 from hand_drake.grasp.primitives.reach import REACH_STYLES
 
-# Choice: the motion the planner checks when no ``plan`` step said otherwise (the Fig. 20
-# program's lift and regrasp retract).
+# Choice: the lift the planner checks when no ``plan`` step said otherwise (the Fig. 20
+# program's).
 DEFAULT_LIFT_M = 0.12
-DEFAULT_RETREAT_M = 0.06
 
 
-def approach_motion(setup, *, safe_height_m: float | None = None, lift_m: float = DEFAULT_LIFT_M,
-                    retreat_m: float = DEFAULT_RETREAT_M) -> ApproachMotion:
+def approach_motion(setup, *, safe_height_m: float | None = None, lift_m: float = DEFAULT_LIFT_M) -> ApproachMotion:
     """What the planner checks after the pre-grasp pose, for ``setup``'s mode: the
-    approach's clearance and depth target (its reach style's), the safe height, the lift
-    and the regrasp's retract (m)."""
+    approach's clearance and depth target (its reach style's), the safe height and the
+    lift (m)."""
     style = REACH_STYLES[setup.behaviour.reach_until]
     target_depth = None
     if style.approach_to_depth:
@@ -33,7 +31,7 @@ def approach_motion(setup, *, safe_height_m: float | None = None, lift_m: float 
     clearance = 0.0 if style.approach_beside_object else setup.settings.approach_clearance_m
     safe = setup.settings.approach_safe_height_m if safe_height_m is None else float(safe_height_m)
     return ApproachMotion(clearance_m=clearance, target_depth_m=target_depth, safe_height_m=safe,
-                          lift_m=float(lift_m), retreat_m=float(retreat_m))
+                          lift_m=float(lift_m))
 
 
 def plan_attempt(seq, setup, obs, motion: ApproachMotion | None = None):
@@ -45,9 +43,9 @@ def plan_attempt(seq, setup, obs, motion: ApproachMotion | None = None):
     (from the base→object line, or W's x for a top approach) and fixes the base direction
     that angle turns: the planned direction less the angle (``seq.approach_base_deg``).
     A regrasp then asks for the base turned by the program's approach angle (Fig. 20's
-    5° steps); a direction the arm cannot carry out is passed over, the angle going on in
-    the program's steps until one can (at most a whole turn), and
-    ``seq.approach_angle_deg`` says which was used."""
+    5° steps), with the hand's roll kept; a direction the arm cannot carry out is passed
+    over, the angle going on in the program's steps until one can (at most a whole turn),
+    and ``seq.approach_angle_deg`` says which was used."""
     motion = motion or seq.planned_motion or approach_motion(setup)
     if seq.approach_base_deg is None:
         planned = plan_grasp_approach(setup, seq.approach_angle_deg, obs.arm_q, motion)
@@ -62,7 +60,10 @@ def plan_attempt(seq, setup, obs, motion: ApproachMotion | None = None):
         planned = seq.planned
         if not (planned is not None and seq.planned_motion == motion
                 and math.isclose(planned.direction_deg, requested, abs_tol=1e-9)):
-            planned = plan_grasp_approach(setup, requested, obs.arm_q, motion, max_offset_steps=0)
+            # The hand keeps its roll: turning it half round near the object would sweep the
+            # open fingers through it.
+            planned = plan_grasp_approach(setup, requested, obs.arm_q, motion, max_offset_steps=0,
+                                          rolls_deg=(seq.planned.roll_deg,))
         if not isinstance(planned, NoApproach):
             return _keep(seq, planned, motion)
         seq.approach_angle_deg += step
@@ -115,7 +116,7 @@ class Approach(Primitive):
         rise = float(params.get("safe_height_m", setup.settings.approach_safe_height_m))
         motion = seq.planned_motion or approach_motion(setup)
         if motion.safe_height_m != rise:
-            motion = approach_motion(setup, safe_height_m=rise, lift_m=motion.lift_m, retreat_m=motion.retreat_m)
+            motion = approach_motion(setup, safe_height_m=rise, lift_m=motion.lift_m)
         planned = plan_attempt(seq, setup, obs, motion)
         if isinstance(planned, Outcome):
             return ApproachMemory(planned)
