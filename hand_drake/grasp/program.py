@@ -8,12 +8,14 @@ a failure once the attempt limit is reached) and ``goto`` (jump to a label).
 
 The default program is Fig. 20 ("An Algorithm for Grasping Unknown Objects"):
 
+    plan ─ out of reach → end
     attempt:  reset → preshape → approach → reach → flex → closure? ─yes→ squeeze → lift → hold → finish
                                                     no / flex fails ↓
     regrasp:  unflex → retract → next_approach (+5°, Figs. 21–22) → goto attempt
 
-(``preshape`` is ours: the pinch curls its movable fingers before the approach; for the
-other modes it does nothing.)
+(``plan`` and ``preshape`` are ours: before the arm moves the supervisor plans an approach
+the arm can carry out, whose direction the approach angle then turns; the pinch curls its
+movable fingers before the approach, for the other modes preshape does nothing.)
 """
 
 from __future__ import annotations
@@ -81,6 +83,7 @@ def figure_20_program(*, lift_height_m: float = 0.12, hold_s: float = 1.0, max_a
     """The default program: Fig. 20 with a lift and a 1 s hold after the squeeze."""
     return GraspProgram(
         steps=(
+            Step("plan", {"lift_m": lift_height_m}),
             Step("reset", label="attempt"),
             Step("preshape"),
             Step("approach"),
