@@ -7,8 +7,8 @@ import pytest
 
 from hand_drake.control.puma_controller_params import PumaControllerParams, line_limit_margin_rad
 from hand_drake.grasp.approach import flange_target, plan_approach
-from hand_drake.grasp.approach_planner import (PREGRASP, REACH, WRIST_SINGULAR_MARGIN_RAD, MotionChecker, NoApproach,
-                                               PlannedApproach, Rejection, best_plan, check_candidate,
+from hand_drake.grasp.approach_checks import PREGRASP, REACH, WRIST_SINGULAR_MARGIN_RAD, MotionChecker, Rejection
+from hand_drake.grasp.approach_planner import (NoApproach, PlannedApproach, best_plan, check_candidate,
                                                plan_grasp_approach)
 from hand_drake.grasp.object_estimate import ObjectEstimate
 from hand_drake.grasp.primitives.approach import approach_motion
