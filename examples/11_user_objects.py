@@ -5,10 +5,7 @@ defines two objects beside the catalogue's: ``hex_can``, a hexagonal prism given
 polygon, and ``bottle``, a closed OBJ mesh (``bottle.obj`` beside the scenario, in cm,
 loaded with scale 0.01) whose mass properties Drake integrates from the mesh and which
 collides as its convex hull. The default Fig. 20 program tries each in cylindrical mode at
-the default spot. Measured (seed 0): the can, met corner-first, is released twice and held
-at 10°, lifted 11.9 cm; the bottle is not held: Eq. 6 (frictionless, ch. 5) rejects every
-wrap of its near-round section, as it would a circle's, until the pushed bottle is missed
-by the 7th reach. Runs headless and prints what happened (``hand-drake objects --scenario user_objects`` lists them,
+the default spot (the README gives what it measured for each). Runs headless and prints what happened (``hand-drake objects --scenario user_objects`` lists them,
 ``hand-drake grasp --scenario user_objects --object bottle`` shows one in Meshcat):
 
     python examples/11_user_objects.py

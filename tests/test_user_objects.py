@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hand_drake.episode.runner import run_episode
 from hand_drake.errors import InputError
 from hand_drake.objects.catalogue import OBJECT_NAMES, get_object_spec, object_names
 from hand_drake.objects.drake_adapter import prism_unit_inertia
@@ -267,26 +268,15 @@ def test_hand_drake_objects_lists_the_catalogue_and_a_scenarios_own():
     assert rows["cylinder"].split()[-1] == "catalogue"
 
 
-# Measured (seed 0): the bottle's wraps are sensed, but Eq. 6 on the sensed contacts asks
-# the palm or a link 2 to pull on all five closure checks (F0 = -97.7 N at 0°, F12 = -3.05 N
-# at 5°, ...), twice finger_a stalls without sensing contact, and the pushed bottle is
-# missed by the 7th reach. A near-round 7.6 cm section is the thesis' case of a circle,
-# which no frictionless grasp holds (ch. 5); the program is not tuned to pass.
-BOTTLE_FAILS = pytest.mark.xfail(strict=True, reason="Eq. 6 (frictionless) rejects every wrap of the near-round "
-                                                     "7.6 cm bottle; the 7th reach misses it")
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["hex_can", pytest.param("bottle", marks=BOTTLE_FAILS)])
+@pytest.mark.parametrize("name", ["hex_can", "bottle"])
 def test_the_default_cylindrical_program_holds_a_user_object(name):
     """The shipped scenario's prism and mesh, at the default spot, grasped by the default
-    program (Fig. 20, cylindrical): held after a lift of at least 10 cm. The hexagonal
-    can, met corner-first, is released twice (only link 2 of the thumb touches) and held
-    at 10° (lift 11.9 cm, slip 0.6 mm)."""
-    from hand_drake.episode.runner import run_episode
+    program (Fig. 20, cylindrical): held after a lift of at least 10 cm with less than
+    5 mm of slip relative to the palm."""
 
     scenario = with_overrides(load_scenario("user_objects"), object={"name": name})
     report = run_episode(scenario).report
     assert report["object"] == name and report["mode"] == "cylindrical"
     assert report["success"], report["failure_reason"]
-    assert report["lift_height_m"] >= 0.10
+    assert report["lift_height_m"] >= 0.10 and report["object_slip_m"] < 0.005
