@@ -44,20 +44,15 @@ def run_arm_move_on_station(scenario, q_target_rad, *, meshcat=None, record: boo
     station, context = episode.station, episode.simulator.get_context()
     plant = station.plant
     q_final = plant.GetPositions(plant.GetMyContextFromRoot(context), station.puma)
-    tracking, settle = 0.0, None
+    tracking = (0.0, None)
     if "puma.state_measured" in station.loggers:
         states = station.loggers["puma.state_measured"].FindLog(context)
         commands = station.loggers["puma.position_commanded"].FindLog(context)
-        tracking, settle = tracking_and_settle(states.sample_times(), states.data()[:6].T, commands.data().T, q_target)
+        tracking = tracking_and_settle(states.sample_times(), states.data()[:6].T, commands.data().T, q_target)
     saturated = station.diagram.GetOutputPort("puma.torque_saturated").Eval(context)
     report = episode.report
-    result = ArmMoveResult(
-        q_initial_rad=tuple(float(x) for x in q_initial),
-        q_target_rad=tuple(float(x) for x in q_target),
-        q_final_rad=tuple(float(x) for x in q_final),
-        final_joint_error_rad=tuple(float(x) for x in q_final - q_target),
-        max_tracking_error_rad=tracking,
-        settle_time_s=settle,
+    result = ArmMoveResult.measured(
+        q_initial, q_target, q_final, tracking,
         target_reached=any(p["name"] == "move_arm" and p["outcome"] == "success" for p in report["primitives"]),
         torque_saturated=bool(np.any(np.asarray(saturated) > 0.5)),
         planned_duration_s=float(planned_duration_s(q_initial, q_target)),

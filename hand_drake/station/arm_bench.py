@@ -116,6 +116,19 @@ class ArmMoveResult:
     sim_time_s: float
     wall_time_s: float
 
+    @classmethod
+    def measured(cls, q_initial, q_target, q_final, tracking_and_settle_s: tuple, **outcome) -> "ArmMoveResult":
+        """The result of a move from ``q_initial`` to ``q_target`` that ended at ``q_final``
+        (6 angles each, rad), with ``tracking_and_settle_s`` as :func:`tracking_and_settle`
+        returns it; ``outcome`` gives the remaining fields (target_reached,
+        torque_saturated, planned_duration_s, sim_time_s, wall_time_s)."""
+        q_final = np.asarray(q_final)
+        tracking, settle = tracking_and_settle_s
+        return cls(q_initial_rad=tuple(float(x) for x in q_initial), q_target_rad=tuple(float(x) for x in q_target),
+                   q_final_rad=tuple(float(x) for x in q_final),
+                   final_joint_error_rad=tuple(float(x) for x in q_final - q_target),
+                   max_tracking_error_rad=tracking, settle_time_s=settle, **outcome)
+
     @property
     def max_final_joint_error_rad(self) -> float:
         return float(np.max(np.abs(self.final_joint_error_rad)))
@@ -203,20 +216,11 @@ def tracking_and_settle(t, q, q_commanded, q_target) -> tuple:
 def _measure(arm: ArmDiagram, context, q_initial, q_target, planned, duration_s, wall) -> ArmMoveResult:
     states = arm.state_log.FindLog(context)
     saturation = arm.saturation_log.FindLog(context)
-    tracking, settle = tracking_and_settle(states.sample_times(), states.data()[:6].T,
-                                           arm.command_log.FindLog(context).data().T, q_target)
+    tracking = tracking_and_settle(states.sample_times(), states.data()[:6].T,
+                                   arm.command_log.FindLog(context).data().T, q_target)
     q_final = arm.plant.GetPositions(arm.plant.GetMyContextFromRoot(context), arm.model)
     reached = bool(arm.diagram.GetOutputPort("puma.target_reached").Eval(context)[0] > 0.5)
-    return ArmMoveResult(
-        q_initial_rad=tuple(float(x) for x in q_initial),
-        q_target_rad=tuple(float(x) for x in q_target),
-        q_final_rad=tuple(float(x) for x in q_final),
-        final_joint_error_rad=tuple(float(x) for x in q_final - q_target),
-        max_tracking_error_rad=tracking,
-        settle_time_s=settle,
-        target_reached=reached,
-        torque_saturated=bool(np.any(saturation.data() > 0.5)),
-        planned_duration_s=float(planned),
-        sim_time_s=float(duration_s),
-        wall_time_s=float(wall),
-    )
+    return ArmMoveResult.measured(q_initial, q_target, q_final, tracking, target_reached=reached,
+                                  torque_saturated=bool(np.any(saturation.data() > 0.5)),
+                                  planned_duration_s=float(planned), sim_time_s=float(duration_s),
+                                  wall_time_s=float(wall))
