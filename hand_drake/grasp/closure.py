@@ -29,10 +29,13 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from hand_drake.errors import InputError
 from hand_drake.grasp.finger_sweep import knuckles_H
+from hand_drake.grasp.unsensed_contact import stopped_without_sensing
 from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.planar import analyze_sensed_grasp
 
@@ -95,19 +98,39 @@ def _planar_closure(setup, obs) -> dict:
 
 
 def _frictional_closure(setup, obs) -> dict:
+    fingers = setup.behaviour.flex_fingers
+    unsensed = stopped_without_sensing(setup, obs)
+    for i, use in enumerate(fingers):
+        if use and not obs.finger_contacts[i].any() and not unsensed[i]:
+            return _verdict(False, f"{FINGERS[i]} senses no contact", "lp")
+    if len(obs.contacts_H) < 2:
+        return _verdict(False, f"only {len(obs.contacts_H)} contact(s) sensed", "lp")
+    contacts = f"{len(obs.contacts_H)} sensed contacts"
+    # A finger stopped where nothing senses it touches at one of its unsensed places: the
+    # grasp must close wherever that is (unsensed_contact).
+    stopped = np.flatnonzero(unsensed)
+    if stopped.size:
+        contacts += f" and {', '.join(FINGERS[i] for i in stopped)} at each of its unsensed places"
+    for inferred in itertools.product(*(obs.unsensed_contacts_H[i] for i in stopped)):
+        closes = _force_closure(list(obs.contacts_H) + list(inferred))
+        if closes is None:
+            return _verdict(False, f"the {contacts} cannot resist every wrench (rank < 6)"
+                            if stopped.size else "the sensed contacts cannot resist every wrench (rank < 6)", "lp")
+        if not closes:
+            break
+    reason = (f"force closure of {contacts} with μ = {ASSUMED_FRICTION}" if closes
+              else f"{contacts} are not in force closure with μ = {ASSUMED_FRICTION}")
+    return _verdict(closes, reason, "lp", [setup.squeeze_tendon_torque_Nm] * 3 if closes else None)
+
+
+def _force_closure(contacts: list):
+    """Whether the contacts [(p_H, n_H)] are in force closure with friction
+    ASSUMED_FRICTION; None when their wrench cones do not even span R⁶."""
     from scipy.optimize import linprog
 
-    fingers = setup.behaviour.flex_fingers
-    for i, use in enumerate(fingers):
-        if use and not obs.finger_contacts[i].any():
-            return _verdict(False, f"{FINGERS[i]} senses no contact", "lp")
-    points = [p for p, _ in obs.contacts_H]
-    normals = [n for _, n in obs.contacts_H]
-    if len(points) < 2:
-        return _verdict(False, f"only {len(points)} contact(s) sensed", "lp")
-    W = _wrench_cone_edges(np.array(points), np.array(normals), ASSUMED_FRICTION)
+    W = _wrench_cone_edges(np.array([p for p, _ in contacts]), np.array([n for _, n in contacts]), ASSUMED_FRICTION)
     if np.linalg.matrix_rank(W, tol=1e-9 * max(1.0, np.abs(W).max())) < 6:
-        return _verdict(False, "the sensed contacts cannot resist every wrench (rank < 6)", "lp")
+        return None
     # Maximise t with W c = 0, c ≥ t, Σc = 1: t* > 0 iff the edges positively span R⁶.
     n = W.shape[1]
     cost = np.zeros(n + 1)
@@ -118,11 +141,7 @@ def _frictional_closure(setup, obs) -> dict:
     A_ub = np.hstack([-np.eye(n), np.ones((n, 1))])
     res = linprog(cost, A_ub=A_ub, b_ub=np.zeros(n), A_eq=A_eq, b_eq=b_eq,
                   bounds=[(0, None)] * n + [(None, None)], method="highs")
-    stable = bool(res.status == 0 and -res.fun > 1e-9)
-    reason = (f"force closure of {len(points)} sensed contacts with μ = {ASSUMED_FRICTION}" if stable
-              else f"{len(points)} sensed contacts are not in force closure with μ = {ASSUMED_FRICTION}")
-    tendon = [setup.squeeze_tendon_torque_Nm] * 3 if stable else None
-    return _verdict(stable, reason, "lp", tendon)
+    return bool(res.status == 0 and -res.fun > 1e-9)
 
 
 def _fingertip_contact(obs, finger: int):

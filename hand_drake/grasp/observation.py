@@ -72,6 +72,10 @@ class Observation:
     palm_cop_H: np.ndarray = field(default_factory=lambda: np.zeros(3))
     contacts_H: list = field(default_factory=list)
     link_contacts_H: list = field(default_factory=lambda: [[[], []] for _ in range(3)])
+    # Per finger, where a contact its arrays cannot sense may lie (the middle of each
+    # unsensed stretch of its palmar surfaces, :mod:`hand_drake.grasp.unsensed_contact`),
+    # as (p_H, n_H) like ``contacts_H``.
+    unsensed_contacts_H: list = field(default_factory=lambda: [[] for _ in range(3)])
     panic: int = 0
 
     @property

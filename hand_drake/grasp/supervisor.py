@@ -42,6 +42,7 @@ from hand_drake.control.arm_command import ArmCommand
 from hand_drake.grasp.approach import X_EH as default_X_EH
 from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.sequencer import Sequencer, SequencerState
+from hand_drake.grasp.unsensed_contact import unsensed_points_K
 from hand_drake.hand.clutch_state_machine import SLIPPING
 from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import FINGERS
@@ -52,12 +53,15 @@ STATUS_SIZE = 5
 
 class _LinkGeometry:
     """Where link contacts lie: for one link body B, the joint origin and the unit axis
-    along the link, in B, and the tactile arrays (X_BK) on it."""
+    along the link, in B, the tactile arrays (X_BK) on it, and the places an unsensed
+    contact may lie (:func:`~hand_drake.grasp.unsensed_contact.unsensed_points_K`) as
+    (point, unit normal of the force on the object) in B."""
 
-    def __init__(self, joint_point_B, axis_B, arrays):
+    def __init__(self, joint_point_B, axis_B, arrays, unsensed_B):
         self.joint_point_B = np.asarray(joint_point_B, dtype=float)
         self.axis_B = np.asarray(axis_B, dtype=float) / np.linalg.norm(axis_B)
-        self.arrays = arrays  # [(name, X_BK 4×4, curved: bool)]
+        self.arrays = arrays  # [(name, X_BK 4×4, curved: bool, body index)]
+        self.unsensed_B = unsensed_B
 
 
 class Supervisor(LeafSystem):
@@ -119,11 +123,12 @@ class Supervisor(LeafSystem):
                      (f"hand_{finger}_tip_curved_tactile", sensors[f"hand_{finger}_tip_curved_tactile"], True)]
             tip_X_BK = sensors[f"hand_{finger}_tip_curved_tactile"].attachment.X_BK
             axis2 = tip_X_BK.rotation().matrix()[:, 0]
-            geometry[finger] = (
-                (_LinkGeometry(p_B1_J1, p_B1_J2 - p_B1_J1,
-                               [(n, s.attachment.X_BK.GetAsMatrix4(), c, s.attachment.body_index) for n, s, c in link1]),
-                 _LinkGeometry(p_B2_J2, axis2,
-                               [(n, s.attachment.X_BK.GetAsMatrix4(), c, s.attachment.body_index) for n, s, c in link2])))
+            geometry[finger] = tuple(
+                _LinkGeometry(joint, axis, [(n, s.attachment.X_BK.GetAsMatrix4(), c, s.attachment.body_index)
+                                            for n, s, c in arrays],
+                              _unsensed_B(hand_model.params.finger, k + 1, arrays[0][1]))
+                for k, (joint, axis, arrays) in enumerate(((p_B1_J1, p_B1_J2 - p_B1_J1, link1),
+                                                           (p_B2_J2, axis2, link2))))
         return geometry
 
     # --- the periodic update --------------------------------------------------------
@@ -174,6 +179,9 @@ class Supervisor(LeafSystem):
         for i, finger in enumerate(FINGERS):
             for k, link in enumerate(self._geometry[finger]):
                 contact, force, point_B, normals_B, body_index = self._link_reading(context, link)
+                X_HB = X_HW @ poses[body_index].GetAsMatrix4()
+                obs.unsensed_contacts_H[i] += [(X_HB[:3, :3] @ p_B + X_HB[:3, 3], X_HB[:3, :3] @ n_B)
+                                               for p_B, n_B in link.unsensed_B]
                 if k == 0:
                     obs.link1_contact[i], obs.link1_force[i] = contact, force
                 else:
@@ -183,7 +191,6 @@ class Supervisor(LeafSystem):
                 distance = float((point_B - link.joint_point_B) @ link.axis_B)
                 (obs.link1_distance if k == 0 else obs.link2_distance)[i] = distance
                 (obs.link1_cop if k == 0 else obs.link2_cop)[i] = point_B
-                X_HB = X_HW @ poses[body_index].GetAsMatrix4()
                 for p_B, n_B in normals_B:
                     contact_H = ((X_HB @ np.append(p_B, 1.0))[:3], X_HB[:3, :3] @ n_B)
                     obs.contacts_H.append(contact_H)
@@ -220,3 +227,12 @@ class Supervisor(LeafSystem):
             return False, 0.0, np.zeros(3), [], body_index
         point = weighted / total if total > 0 else points[0][0]
         return True, total, point, points, body_index
+
+
+def _unsensed_B(finger, link: int, sensor) -> list:
+    """The places an unsensed contact may lie on ``link`` (1 or 2), in its body B, from the
+    link's (flat) array ``sensor``: [(point, unit normal of the force on the object)]."""
+    X_BK = sensor.attachment.X_BK.GetAsMatrix4()
+    n_B = X_BK[:3, 2].copy()  # out of the palmar surface: the way the link pushes the object
+    return [((X_BK @ np.append(p_K, 1.0))[:3], n_B)
+            for p_K in unsensed_points_K(finger, link, 2.0 * sensor.grid.half_width_u_m)]

@@ -16,6 +16,7 @@ from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.grasp.primitives.base import Outcome, elapsed
 from hand_drake.grasp.primitives.flex_state import FingerPhase, FlexMemory, FlexSettings, PalmPhase, PalmState
 from hand_drake.grasp.primitives.reach import REACH_STYLES
+from hand_drake.grasp.unsensed_contact import stopped_without_sensing
 from hand_drake.puma.kinematics import UnreachablePoseError, solve_nearest
 
 
@@ -31,12 +32,16 @@ class ContactRequirement:
     closure_judges_missing: bool = False
 
     def failure(self, setup, obs) -> str:
-        """Why the stalled fingers do not hold the grip ("" if they do)."""
+        """Why the stalled fingers do not hold the grip ("" if they do). A finger whose
+        clutch broke away short of its stop while its arrays sense nothing has met the
+        object where they do not reach: the closure test judges it, if it judges missing
+        links."""
         contacts = obs.finger_contacts
+        unsensed = stopped_without_sensing(setup, obs)
         for i, use in enumerate(setup.behaviour.flex_fingers):
             if not use:
                 continue
-            if self.any_link and not contacts[i].any():
+            if self.any_link and not contacts[i].any() and not (unsensed[i] and self.closure_judges_missing):
                 return f"{FINGERS[i]} stalled without sensing contact"
             if not contacts[i, self.link] and not self.closure_judges_missing:
                 return self.missing.format(finger=FINGERS[i])
@@ -45,7 +50,10 @@ class ContactRequirement:
     def notes(self, setup, obs) -> list:
         """The fingers missing the link, where the closure test is left to judge them."""
         contacts = obs.finger_contacts
-        return [self.missing.format(finger=FINGERS[i]) for i, use in enumerate(setup.behaviour.flex_fingers)
+        unsensed = stopped_without_sensing(setup, obs)
+        return [(f"{FINGERS[i]} broke away on the object where its arrays sense nothing" if unsensed[i]
+                 else self.missing.format(finger=FINGERS[i]))
+                for i, use in enumerate(setup.behaviour.flex_fingers)
                 if use and self.closure_judges_missing and not contacts[i, self.link]]
 
 
