@@ -68,8 +68,8 @@ def test_no_contact_gives_an_empty_image():
     ([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "pulling away from the skin"),
     ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], "purely tangential"),
     ([0.0, 0.0, -0.005], [0.0, 0.0, -1.0], "on the pad's back face, 5 mm below the skin"),
-    ([0.0380, 0.0, 0.0], [0.0, 0.0, -1.0], "just beyond the x edge (37.5 mm)"),
-    ([0.0, -0.0265, 0.0], [0.0, 0.0, -1.0], "just beyond the y edge (26.25 mm)"),
+    ([0.0390, 0.0, 0.0], [0.0, 0.0, -1.0], "more than σ (1.25 mm) beyond the x edge (37.5 mm)"),
+    ([0.0, -0.0278, 0.0], [0.0, 0.0, -1.0], "more than σ beyond the y edge (26.25 mm)"),
 ])
 def test_contacts_off_the_skin_give_nothing(p_KC, f_K, why):
     grid = TaxelGrid(FLAT)
@@ -80,6 +80,15 @@ def test_contact_on_the_edge_loses_the_part_of_its_footprint_beyond_it():
     grid = TaxelGrid(FLAT)
     image = grid.pressure_image_Pa([[grid.half_width_u_m, 0.0, 0.0]], [[0.0, 0.0, -1.0]])
     assert grid.normal_force_N(image) == pytest.approx(0.5, rel=1e-3)
+    assert image[:, -1].sum() > 0 and not image[:, :20].any()
+
+
+def test_contact_just_beyond_the_edge_presses_the_edge_taxels_through_the_skin():
+    grid = TaxelGrid(FLAT)
+    sigma = grid.config.footprint_std_m
+    image = grid.pressure_image_Pa([[grid.half_width_u_m + 0.5 * sigma, 0.0, 0.0]], [[0.0, 0.0, -1.0]])
+    # The footprint's share inside the edge: Φ(−0.5) = 0.309.
+    assert grid.normal_force_N(image) == pytest.approx(0.3085, rel=1e-3)
     assert image[:, -1].sum() > 0 and not image[:, :20].any()
 
 

@@ -15,14 +15,17 @@ along u, row i at ``v_i = (i − (rows − 1)/2)·h`` and column j at
 sensing area is ``|u| ≤ cols·h/2, |v| ≤ rows·h/2``.
 
 Pressure model (our choice; App. C does not describe the sensing skin). A contact
-counts when its point lies on the sensing area, within ``max_surface_distance_m`` of the
-surface, and pushes into it. Its normal force f_n (the force's component along the
+counts when its point lies on the sensing area or less than one footprint σ beyond its
+edge (the skin is continuous there: a load just off the last taxels still presses them;
+in particular the fingertip's curved patch ends a twentieth of a millimetre short of the
+barrel's palmar tangent line, exactly where a flat object resting on link 2 touches),
+within ``max_surface_distance_m`` of the surface, and pushes into it. Its normal force f_n (the force's component along the
 inward surface normal) is spread by the skin as a Gaussian footprint of standard
 deviation σ centred on the contact. Each taxel's share is the exact integral of the
 footprint over its cell (a product of two error-function differences), and its pressure
 is ``f_n · share / h²``. Hence Σ pressure × h² = f_n when the footprint lies on the array
 (a contact 3σ inside the edge loses < 0.3 %), the part of the footprint beyond the edge
-is lost, and a contact off the sensing area gives nothing.
+is lost, and a contact further off the sensing area gives nothing.
 """
 
 from __future__ import annotations
@@ -115,8 +118,8 @@ class TaxelGrid:
         on_array = (
             (f_normal > 0.0)
             & (np.abs(height) <= self.config.max_surface_distance_m)
-            & (np.abs(u) <= self.half_width_u_m)
-            & (np.abs(v) <= self.half_width_v_m))
+            & (np.abs(u) <= self.half_width_u_m + self.config.footprint_std_m)
+            & (np.abs(v) <= self.half_width_v_m + self.config.footprint_std_m))
         if not np.any(on_array):
             return image
         shares_u = self._cell_shares(u[on_array], self._u_edges_m)
