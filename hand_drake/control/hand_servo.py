@@ -103,6 +103,7 @@ from hand_drake.control.slip_inference import (TURNING_COUNTS, clutch_memory_rad
 from hand_drake.control.trajectories import MotionLimits, OnlineTrajectory
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.params.hand_servo import HandServoParams
+from hand_drake.params.rates import MachineClock
 from hand_drake.params.upenn_hand import MOTORS, UPennHandParams
 
 NUM_FINGERS = len(MOTORS) - 1
@@ -162,6 +163,10 @@ class HandServo(LeafSystem):
         offset_s: update phase (s). The sensors sample at phase 0; the default, half a
             period (0.875 ms, one plant step), is the servo's computation delay: it uses the
             samples taken that period and its torques apply half a period later.
+        clock: instead of ``offset_s``, the PC/AT's
+            :class:`~hand_drake.params.rates.MachineClock` for the updates (its own phase
+            and tick period; free-running machines, :mod:`hand_drake.station.clocks`). Its
+            nominal period must be ``params.period_s``, which the loops compute with.
         panic_limits: when the servo pulls the panic line itself
             (:class:`~hand_drake.control.hand_panic.HandPanicLimits`); None: only the
             ``fault`` input trips it.
@@ -173,6 +178,7 @@ class HandServo(LeafSystem):
 
     def __init__(self, peak_torque_Nm: float, motor_damping_Nm_s_per_rad: float,
                  params: HandServoParams | None = None, *, offset_s: float | None = None,
+                 clock: MachineClock | None = None,
                  panic_limits: HandPanicLimits | None = HandPanicLimits(), break_torque_Nm: float | None = None,
                  potentiometer_resolution_rad: float = 0.0, potentiometer_noise_std_rad: float = 0.0):
         super().__init__()
@@ -181,6 +187,14 @@ class HandServo(LeafSystem):
         self._period = require_finite_in_range("servo period", p.period_s, 1e-5, 0.1, unit="s")
         offset = 0.5 * self._period if offset_s is None else require_finite_in_range(
             "servo offset", offset_s, 0.0, self._period, unit="s")
+        if clock is None:
+            tick = self._period
+        else:
+            if offset_s is not None or clock.period_s != self._period:
+                raise InputError(f"servo clock must replace offset_s and have the servo's nominal period "
+                                 f"{self._period!r} s, got {clock!r}")
+            offset = require_finite_in_range("servo clock offset", clock.offset_s, 0.0, None, unit="s")
+            tick = require_finite_in_range("servo clock tick period", clock.tick_period_s, 1e-5, 0.1, unit="s")
         self._peak = require_finite_in_range("servo peak torque", peak_torque_Nm, 0.0, None, unit="N·m")
         self._b = require_finite_in_range("motor damping", motor_damping_Nm_s_per_rad, 0.0, None)
         self._saturated_Nm = (1.0 - 1e-9) * self._peak  # a command at the peak, to round-off
@@ -248,7 +262,7 @@ class HandServo(LeafSystem):
         self._stall_window = max(p.reset_stall_speed_rad_per_s * p.reset_dwell_s, 2.0 * self._count)
         self.DeclareStateOutputPort("break_torque_predicted", self._break_predicted)
         self.DeclareStateOutputPort("clutch_state_inferred", self._clutch_inferred)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, offset, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(tick, offset, self._update)
 
     def set_break_torque_predicted(self, context, break_torque_Nm):
         """Sets the τ_break prediction (N·m, one value or one per finger) in this system's

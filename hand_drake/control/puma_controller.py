@@ -62,6 +62,7 @@ from hand_drake.control.puma_controller_params import NUM_JOINTS, PumaController
 from hand_drake.control.puma_reference import MotionPhase, PumaReference
 from hand_drake.control.trajectories import KinematicState
 from hand_drake.errors import InputError
+from hand_drake.params.rates import MachineClock
 from hand_drake.transforms import rigid_transform_rows
 
 __all__ = ["MotionPhase", "PumaController"]
@@ -122,8 +123,17 @@ class PumaController(LeafSystem):
     from t = 0; the panic latch starts clear.
     """
 
-    def __init__(self, controller_plant, params: PumaControllerParams = PumaControllerParams(), *, X_ET=None):
+    def __init__(self, controller_plant, params: PumaControllerParams = PumaControllerParams(), *, X_ET=None,
+                 clock: MachineClock | None = None):
+        """``clock`` (:class:`~hand_drake.params.rates.MachineClock`, default the nominal
+        ``params.period_s`` from t = 0) is when the updates run: a free-running machine's
+        own phase and tick period (:mod:`hand_drake.station.clocks`). The control law
+        computes with the nominal period."""
         super().__init__()
+        clock = MachineClock(params.period_s) if clock is None else clock
+        if clock.period_s != params.period_s or clock.offset_s < 0.0 or clock.tick_period_s <= 0.0:
+            raise InputError(f"PUMA controller clock must have the nominal period {params.period_s!r} s and a "
+                             f"non-negative offset, got {clock!r}")
         if controller_plant.num_positions() != NUM_JOINTS or controller_plant.num_velocities() != NUM_JOINTS:
             raise InputError(
                 f"controller_plant must have {NUM_JOINTS} positions and velocities (the arm, with any "
@@ -157,7 +167,7 @@ class PumaController(LeafSystem):
         for port, group in _OUTPUT_GROUPS:
             self.DeclareStateOutputPort(port, self._groups[group])
         self.DeclareInitializationDiscreteUpdateEvent(self._initialize)
-        self.DeclarePeriodicDiscreteUpdateEvent(params.period_s, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(clock.tick_period_s, clock.offset_s, self._update)
 
     def stop_time_bound_s(self, line_limits=(DEFAULT_LINE_MAX_SPEED_M_PER_S, DEFAULT_LINE_MAX_ACCELERATION_M_PER_S2,
                                              DEFAULT_LINE_MAX_JERK_M_PER_S3)) -> float:

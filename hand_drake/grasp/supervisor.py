@@ -43,7 +43,7 @@ from hand_drake.grasp.approach import X_EH as default_X_EH
 from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.sequencer import Sequencer, SequencerState
 from hand_drake.hand.clutch_state_machine import SLIPPING
-from hand_drake.params.rates import Rates
+from hand_drake.params.rates import MachineClock, Rates
 from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.puma.kinematics import flange_pose
 
@@ -62,10 +62,16 @@ class _LinkGeometry:
 
 class Supervisor(LeafSystem):
     def __init__(self, sequencer: Sequencer, plant, hand_model, sensors: dict, *,
-                 period_s: float = Rates().supervisor_period_s, X_EH=None):
+                 period_s: float = Rates().supervisor_period_s, X_EH=None, clock: MachineClock | None = None):
+        """``clock`` (default: ``period_s`` from t = 0) is when the updates run: the
+        VAXstation's own phase and tick period when the machines run free
+        (:mod:`hand_drake.station.clocks`)."""
         super().__init__()
         self.sequencer = sequencer
         self.period_s = float(period_s)
+        self.clock = MachineClock(self.period_s) if clock is None else clock
+        if self.clock.period_s != self.period_s or self.clock.offset_s < 0.0:
+            raise ValueError(f"supervisor clock must have the nominal period {self.period_s!r} s, got {self.clock!r}")
         self._X_EH = default_X_EH(hand_model.params) if X_EH is None else np.asarray(X_EH)
         self._plant = plant
         self._palm_body_index = hand_model.frames["hand_palm"].body().index()
@@ -102,7 +108,7 @@ class Supervisor(LeafSystem):
         self.DeclareStateOutputPort("servo_mode", self._mode_index)
         self.DeclareStateOutputPort("servo_setpoint", self._setpoint_index)
         self.DeclareStateOutputPort("status", self._status_index)
-        self.DeclarePeriodicUnrestrictedUpdateEvent(self.period_s, 0.0, self._update)
+        self.DeclarePeriodicUnrestrictedUpdateEvent(self.clock.tick_period_s, self.clock.offset_s, self._update)
 
     # --- setup --------------------------------------------------------------------
     @staticmethod

@@ -16,8 +16,9 @@ its state and outputs from state:
   same optional resolution and noise, and an optional zero offset per finger (drawn once
   from the seed: a bridge's zero drift).
 
-Sensors sample at phase 0, so they read drive outputs from the update half a plant step
-earlier.
+Sensors sample at phase 0 by default, so they read drive outputs from the update half a
+plant step earlier; a ``clock`` (:class:`~hand_drake.params.rates.MachineClock`, the
+PC/AT's) sets another phase and tick period (``rates: {free_running: true}``).
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
+from hand_drake.params.rates import MachineClock
 from hand_drake.params.upenn_hand import FINGERS, MOTORS
 
 # Joint order of the potentiometer vector (and of ``hand.joint_position_measured``).
@@ -40,6 +42,20 @@ _OFFSET_STREAM = 0x0FF5E7  # keeps the tendon offsets' draw apart from the noise
 
 def _check_period(period_s):
     return require_finite_in_range("sensor period", period_s, 1e-6, 1.0, unit="s")
+
+
+def _sampling_clock(period_s, clock: MachineClock | None) -> MachineClock:
+    """``clock``, or the nominal clock of ``period_s`` (s) from t = 0; InputError if they
+    disagree on the nominal period."""
+    period = _check_period(period_s)
+    if clock is None:
+        return MachineClock(period)
+    if clock.period_s != period:
+        raise InputError(f"sensor clock's nominal period ({clock.period_s!r} s) must be the sensor period "
+                         f"({period!r} s)")
+    require_finite_in_range("sensor clock offset", clock.offset_s, 0.0, None, unit="s")
+    require_finite_in_range("sensor clock tick period", clock.tick_period_s, 1e-6, 1.0, unit="s")
+    return clock
 
 
 class _Imperfection:
@@ -71,8 +87,9 @@ class MotorEncoders(LeafSystem):
     counts · 2π / counts_per_rev).
     """
 
-    def __init__(self, counts_per_rev: int, *, period_s: float):
+    def __init__(self, counts_per_rev: int, *, period_s: float, clock: MachineClock | None = None):
         super().__init__()
+        clock = _sampling_clock(period_s, clock)
         if isinstance(counts_per_rev, bool) or int(counts_per_rev) != counts_per_rev or counts_per_rev <= 0:
             raise InputError(f"encoder counts per revolution must be a positive integer, got {counts_per_rev!r}")
         self._rad_per_count = 2.0 * math.pi / counts_per_rev
@@ -81,7 +98,7 @@ class MotorEncoders(LeafSystem):
         self._angles = self.DeclareDiscreteState(len(MOTORS))
         self.DeclareStateOutputPort("encoder_counts", self._counts)
         self.DeclareStateOutputPort("motor_position_measured", self._angles)
-        self.DeclarePeriodicDiscreteUpdateEvent(_check_period(period_s), 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(clock.tick_period_s, clock.offset_s, self._update)
 
     @property
     def rad_per_count(self) -> float:
@@ -107,15 +124,15 @@ class JointPotentiometers(LeafSystem):
     """
 
     def __init__(self, model: UPennHandModel, *, period_s: float, resolution_rad: float = 0.0,
-                 noise_std_rad: float = 0.0, seed: int = 0):
+                 noise_std_rad: float = 0.0, seed: int = 0, clock: MachineClock | None = None):
         super().__init__()
-        self._period = _check_period(period_s)
+        self._clock = _sampling_clock(period_s, clock)
         self._imperfection = _Imperfection("potentiometer", resolution_rad, noise_std_rad, seed, "rad")
         self._indices = [model.position_index(j) for j in POTENTIOMETER_JOINTS]
         self._state_in = self.DeclareVectorInputPort("hand_state", model.num_states)
         self._angles = self.DeclareDiscreteState(len(self._indices))
         self.DeclareStateOutputPort("joint_position_measured", self._angles)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._clock.tick_period_s, self._clock.offset_s, self._update)
 
     def sample_now(self, context):
         """Takes a sample into this system's ``context`` now."""
@@ -124,7 +141,7 @@ class JointPotentiometers(LeafSystem):
     def _update(self, context, discrete_state):
         angles = self._state_in.Eval(context)[self._indices]
         if self._imperfection.active:
-            angles = self._imperfection.apply(angles, round(context.get_time() / self._period))
+            angles = self._imperfection.apply(angles, self._clock.sample_index(context.get_time()))
         discrete_state.set_value(self._angles, angles)
 
 
@@ -136,9 +153,9 @@ class TendonTension(LeafSystem):
     """
 
     def __init__(self, *, period_s: float, resolution_Nm: float = 0.0, noise_std_Nm: float = 0.0,
-                 offset_std_Nm: float = 0.0, seed: int = 0):
+                 offset_std_Nm: float = 0.0, seed: int = 0, clock: MachineClock | None = None):
         super().__init__()
-        self._period = _check_period(period_s)
+        self._clock = _sampling_clock(period_s, clock)
         self._imperfection = _Imperfection("tendon tension", resolution_Nm, noise_std_Nm, seed, "N·m")
         offset_std = require_finite_in_range("tendon tension offset standard deviation", offset_std_Nm, 0.0, None,
                                              unit="N·m")
@@ -148,7 +165,7 @@ class TendonTension(LeafSystem):
         self._inputs = [self.DeclareVectorInputPort(f"joint_torque_{f}", 2) for f in FINGERS]
         self._torques = self.DeclareDiscreteState(BasicVector(np.zeros(len(FINGERS))))
         self.DeclareStateOutputPort("tendon_torque_measured", self._torques)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._clock.tick_period_s, self._clock.offset_s, self._update)
 
     def sample_now(self, context):
         """Takes a sample into this system's ``context`` now."""
@@ -159,5 +176,5 @@ class TendonTension(LeafSystem):
         if self.offsets_Nm.any():
             torques = np.array(torques) + self.offsets_Nm
         if self._imperfection.active:
-            torques = self._imperfection.apply(np.array(torques), round(context.get_time() / self._period))
+            torques = self._imperfection.apply(np.array(torques), self._clock.sample_index(context.get_time()))
         discrete_state.set_value(self._torques, torques)

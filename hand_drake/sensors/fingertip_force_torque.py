@@ -21,7 +21,7 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
 from hand_drake.errors import InputError
-from hand_drake.params.rates import Rates
+from hand_drake.params.rates import MachineClock, Rates
 from hand_drake.sensors._validation import names_tuple, positive_float, require_name
 from hand_drake.sensors.attachment import attach
 from hand_drake.sensors.contact_forces import sensed_wrench
@@ -66,10 +66,12 @@ class FingertipForceTorque(LeafSystem):
 
     def __init__(self, plant, scene_graph, config: ForceTorqueSensorConfig, *,
                  period_s: float = Rates().supervisor_period_s, geometry_ids=(),
-                 noise: ForceTorqueNoise = ForceTorqueNoise()):
+                 noise: ForceTorqueNoise = ForceTorqueNoise(), clock: MachineClock | None = None):
         """``plant`` must be finalized; ``scene_graph`` is its SceneGraph (for geometry
         names). ``geometry_ids`` adds sensed GeometryIds to those the config names.
-        ``noise``: white noise per axis on every reading (default none)."""
+        ``noise``: white noise per axis on every reading (default none). ``clock``: when
+        the samples are taken (default ``period_s`` from t = 0; a free-running sensor's own
+        phase and tick period, :mod:`hand_drake.station.clocks`)."""
         super().__init__()
         self.noise = noise
         if not isinstance(config, ForceTorqueSensorConfig):
@@ -77,6 +79,9 @@ class FingertipForceTorque(LeafSystem):
         period = positive_float(f"{config.name} period_s", period_s, "s")
         self.config = config
         self.period_s = period
+        self.clock = MachineClock(period) if clock is None else clock
+        if self.clock.period_s != period or self.clock.offset_s < 0.0:
+            raise InputError(f"{config.name} clock must have the nominal period {period!r} s, got {self.clock!r}")
         self.attachment = attach(plant, scene_graph, config.frame_name, config.geometry_names,
                                  config.body_names, geometry_ids, sensor_name=config.name)
         self.set_name(config.name)
@@ -87,7 +92,7 @@ class FingertipForceTorque(LeafSystem):
             "body_poses", AbstractValue.Make([RigidTransform()]))
         self._force_state = self.DeclareDiscreteState(3)
         self._moment_state = self.DeclareDiscreteState(3)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(self.clock.tick_period_s, self.clock.offset_s, self._update)
         self.DeclareStateOutputPort("force", self._force_state)
         self.DeclareStateOutputPort("moment", self._moment_state)
 
@@ -107,6 +112,6 @@ class FingertipForceTorque(LeafSystem):
     def _update(self, context, discrete_state):
         f_S, m_S = self.compute_wrench_S(context)
         if self.noise.active:
-            f_S, m_S = self.noise.apply(f_S, m_S, self.config.name, round(context.get_time() / self.period_s))
+            f_S, m_S = self.noise.apply(f_S, m_S, self.config.name, self.clock.sample_index(context.get_time()))
         discrete_state.set_value(self._force_state, f_S)
         discrete_state.set_value(self._moment_state, m_S)

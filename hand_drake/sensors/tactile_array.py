@@ -23,7 +23,7 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
 from hand_drake.errors import InputError, require_finite_in_range
-from hand_drake.params.rates import Rates
+from hand_drake.params.rates import MachineClock, Rates
 from hand_drake.sensors._validation import finite_triple, names_tuple, positive_float, positive_int, require_name
 from hand_drake.sensors.attachment import attach
 from hand_drake.sensors.contact_forces import sensed_point_forces
@@ -138,12 +138,14 @@ class TactileArray(LeafSystem):
 
     def __init__(self, plant, scene_graph, config: TactileArrayConfig, *,
                  period_s: float = Rates().supervisor_period_s, geometry_ids=(),
-                 imperfection: TaxelImperfection = TaxelImperfection()):
+                 imperfection: TaxelImperfection = TaxelImperfection(), clock: MachineClock | None = None):
         """``plant`` must be finalized; ``scene_graph`` is its SceneGraph (for geometry
         names). ``geometry_ids`` adds sensed GeometryIds to those the config names.
         ``imperfection``: the taxels' threshold, saturation and noise (default ideal); the
         pressure image, normal force and centre of pressure are computed from the image as
-        the taxels read it."""
+        the taxels read it. ``clock``: when the samples are taken (default ``period_s``
+        from t = 0; a free-running sensor's own phase and tick period,
+        :mod:`hand_drake.station.clocks`)."""
         super().__init__()
         self.imperfection = imperfection
         if not isinstance(config, TactileArrayConfig):
@@ -152,6 +154,9 @@ class TactileArray(LeafSystem):
         self.config = config
         self.grid = TaxelGrid(config)
         self.period_s = period
+        self.clock = MachineClock(period) if clock is None else clock
+        if self.clock.period_s != period or self.clock.offset_s < 0.0:
+            raise InputError(f"{config.name} clock must have the nominal period {period!r} s, got {self.clock!r}")
         X_FK = RigidTransform(RollPitchYaw(config.offset_rpy_rad), np.array(config.offset_xyz_m))
         self.attachment = attach(plant, scene_graph, config.frame_name, config.geometry_names,
                                  config.body_names, geometry_ids, sensor_name=config.name, X_FK=X_FK)
@@ -166,7 +171,7 @@ class TactileArray(LeafSystem):
         self._force_state = self.DeclareDiscreteState(1)
         self._detected_state = self.DeclareDiscreteState(1)
         self._cop_state = self.DeclareDiscreteState(3)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(self.clock.tick_period_s, self.clock.offset_s, self._update)
         self.DeclareStateOutputPort("pressure_image", self._image_state)
         self.DeclareStateOutputPort("normal_force", self._force_state)
         self.DeclareStateOutputPort("contact_detected", self._detected_state)
@@ -192,7 +197,7 @@ class TactileArray(LeafSystem):
     def _update(self, context, discrete_state):
         image = self.compute_image_Pa(context)
         if self.imperfection.active:
-            image = self.imperfection.apply(image, self.config.name, round(context.get_time() / self.period_s))
+            image = self.imperfection.apply(image, self.config.name, self.clock.sample_index(context.get_time()))
         force = self.grid.normal_force_N(image)
         discrete_state.set_value(self._image_state, image.ravel())
         discrete_state.set_value(self._force_state, [force])

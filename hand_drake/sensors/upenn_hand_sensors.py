@@ -119,7 +119,7 @@ def force_torque_sensors(model_instance: str | None = None, fingers=FINGERS) -> 
 def add_upenn_hand_sensors(builder, plant, scene_graph, *, model_instance: str | None = None,
                            fingers=FINGERS, period_s: float | None = None, diagram_name: str | None = None,
                            taxel_imperfection: TaxelImperfection = TaxelImperfection(),
-                           force_torque_noise: ForceTorqueNoise = ForceTorqueNoise()) -> dict:
+                           force_torque_noise: ForceTorqueNoise = ForceTorqueNoise(), clock=None) -> dict:
     """Adds every App. C tactile array and fingertip force/moment sensor to ``builder``,
     wired to the finalized ``plant``. Returns ``{system name: system}``.
 
@@ -129,15 +129,16 @@ def add_upenn_hand_sensors(builder, plant, scene_graph, *, model_instance: str |
     ``body_poses`` come from the plant, and it exports every sensor output as
     ``<system name>.<port>`` (``hand_palm_tactile.normal_force``, ``hand_thumb_tip_ft.force``).
     ``taxel_imperfection`` and ``force_torque_noise`` apply to every array and F/T sensor
-    (default ideal; :mod:`hand_drake.sensors.imperfections`).
+    (default ideal; :mod:`hand_drake.sensors.imperfections`). ``clock`` (a MachineClock
+    of nominal period ``period_s``) sets when they all sample (default from t = 0).
     """
     from pydrake.systems.framework import DiagramBuilder
 
     period = Rates().supervisor_period_s if period_s is None else period_s
-    sensors = [TactileArray(plant, scene_graph, config, period_s=period, imperfection=taxel_imperfection)
+    sensors = [TactileArray(plant, scene_graph, config, period_s=period, imperfection=taxel_imperfection, clock=clock)
                for config in tactile_arrays(model_instance, fingers)]
-    sensors += [FingertipForceTorque(plant, scene_graph, config, period_s=period, noise=force_torque_noise)
-                for config in force_torque_sensors(model_instance, fingers)]
+    sensors += [FingertipForceTorque(plant, scene_graph, config, period_s=period, noise=force_torque_noise,
+                                     clock=clock) for config in force_torque_sensors(model_instance, fingers)]
     if diagram_name is None:
         return {sensor.config.name: add_sensor(builder, plant, sensor) for sensor in sensors}
     inner = DiagramBuilder()

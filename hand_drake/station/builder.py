@@ -17,6 +17,14 @@ names, :func:`block_names`, carry the scenario's rates):
   supervisor rate;
 * ``loggers``: VectorLogSinks of every controller's commanded and measured signals.
 
+Each machine ticks on its :class:`~hand_drake.params.rates.MachineClock`
+(:mod:`hand_drake.station.clocks`): phase-locked by default, or with ``rates: {free_running:
+true}`` each on a seeded phase and rate of its own, the supervisor's commands then reaching
+the hand servo and the PUMA controller through a buffer each (a ``ZeroOrderHold`` on the
+receiver's clock: App. C's "all communication is buffered"). Every signal that crosses from
+one machine to another leaves its sender from state, so no machine sees another's value of
+the same tick.
+
 Between them, at the top level beside the plant and its SceneGraph: the panic line between
 the hand servo and the PUMA controller (App. C); the scenario's faults, spliced in last
 (:mod:`hand_drake.station.faults`; the encoder and motor faults inside the hand's
@@ -47,6 +55,8 @@ from hand_drake.puma.model import add_puma560
 from hand_drake.puma.named_poses import named_pose
 from hand_drake.sensors.imperfections import ForceTorqueNoise, TaxelImperfection
 from hand_drake.sensors.upenn_hand_sensors import add_upenn_hand_sensors
+from hand_drake.station.clocks import StationClocks, station_clocks
+from hand_drake.station.command_links import connect_commands, latch_buffers
 from hand_drake.station.faults import apply_faults, apply_hand_faults
 from hand_drake.station.hand_systems import add_hand_systems
 from hand_drake.station.parts import add_block, add_discrete_plant, add_floor, add_puma_controller
@@ -82,6 +92,8 @@ class Station:
     visualizer: object = None
     faults: dict = field(default_factory=dict)  # systems injecting scenario.faults, by fault
     blocks: dict = field(default_factory=dict)  # the Fig. 27 sub-diagrams by role (block_names' keys)
+    clocks: StationClocks | None = None  # every machine's clock
+    buffers: dict = field(default_factory=dict)  # free-running: the command buffers, by signal
 
     def create_simulator(self):
         """A Simulator with the initial conditions of the scenario applied."""
@@ -98,6 +110,7 @@ class Station:
             self.plant.SetFreeBodyPose(plant_context, self.object_body, self.X_WO_initial)
         self.hand_systems.match_plant(self.hand, root_context)
         self.hand_systems.set_break_torques(root_context, self.break_torque_Nm)
+        latch_buffers(self.buffers, root_context)  # they hold the supervisor's first commands from t = 0
 
 
 def _table_geometry(plant, scenario, friction):
@@ -207,6 +220,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     object_body, X_WO, support_z = physics.object_body, physics.X_WO_initial, physics.support_z
 
     names = block_names(scenario.rates)
+    clocks = station_clocks(scenario.rates, scenario.seed)
     # Drives, primary sensors and the 1.75 ms servo, with the hand's faults spliced in
     # between them; the hand instance is driven through the in-plant PD only.
     servo_params = HandServoParams(period_s=scenario.rates.hand_servo_period_s)
@@ -220,13 +234,14 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                                     break_torque_calibration_error=scenario.hand.break_torque_calibration_error,
                                     name=names["hand"],
                                     zero_feedforward=True,
-                                    splice=lambda inner, leaves: apply_hand_faults(inner, scenario, leaves))
+                                    splice=lambda inner, leaves: apply_hand_faults(inner, scenario, leaves),
+                                    sensor_clock=clocks.hand_sensors, servo_clock=clocks.hand_servo)
     # The 7 ms PUMA controller, whose model of the arm carries the hand.
     payload = _hand_payload(plant, hand)
     arm_controller, controller = add_puma_controller(
         builder, plant, puma, payload=payload,
         params=PumaControllerParams(period_s=scenario.rates.puma_controller_period_s), X_ET=X_EH(hand_params),
-        block_name=names["puma_controller"])  # the block's ports are the leaf's
+        block_name=names["puma_controller"], clock=clocks.puma_controller)  # the block's ports are the leaf's
 
     # Their noise streams: the seed + 2 (the potentiometers draw from the seed, the tendon
     # sensors from + 1, the encoder-noise fault from + 7), each sensor keyed by its name.
@@ -235,7 +250,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
         taxel_imperfection=TaxelImperfection(imperfect.taxel_threshold_Pa, imperfect.taxel_saturation_Pa,
                                              imperfect.taxel_noise_fraction, seed=scenario.seed + 2),
         force_torque_noise=ForceTorqueNoise(imperfect.force_torque_force_noise_std_N,
-                                            imperfect.force_torque_moment_noise_std_Nm, seed=scenario.seed + 2))
+                                            imperfect.force_torque_moment_noise_std_Nm, seed=scenario.seed + 2),
+        clock=clocks.secondary_sensors)
     sensor_block = builder.GetSubsystemByName(names["secondary_sensors"])
 
     # The supervisor and its program.
@@ -247,7 +263,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                        max_attempts=program.max_attempts, q_arm_reference=q_arm_initial,
                        palm_motor_per_joint=hand_params.palm_drive.gear_ratio, hand=hand_params)
     supervisor_system = Supervisor(Sequencer(program, setup), plant, hand, sensors,
-                                   period_s=scenario.rates.supervisor_period_s)
+                                   period_s=scenario.rates.supervisor_period_s, clock=clocks.supervisor)
     supervisor_system.set_name("supervisor")
     supervisor = add_block(builder, names["supervisor"], supervisor_system)  # its ports are the leaf's
     c = builder.Connect
@@ -273,9 +289,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
         for port in ("contact_detected", "normal_force", "center_of_pressure") if hasattr(sensor, "grid") else ("force",):
             c(sensor_block.GetOutputPort(f"{name}.{port}"), supervisor.GetInputPort(f"{name}.{port}"))
     c(plant.get_body_poses_output_port(), supervisor.GetInputPort("body_poses"))
-    c(supervisor.GetOutputPort("arm_command"), controller.GetInputPort("arm_command"))
-    c(supervisor.GetOutputPort("servo_mode"), hand_systems.inputs["servo_mode"])
-    c(supervisor.GetOutputPort("servo_setpoint"), hand_systems.inputs["servo_setpoint"])
+    buffers = connect_commands(builder, supervisor, controller, hand_systems, clocks)
 
     faults = apply_faults(builder, scenario, plant=plant, secondary_sensors=sensor_block, object_body=object_body,
                           hand_faults=hand_systems.spliced)
@@ -298,7 +312,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                    hand_systems=hand_systems, puma_controller=arm_controller, supervisor=supervisor_system,
                    sensors=sensors, object_body=object_body, object_spec=spec, X_WO_initial=X_WO, mode=mode,
                    break_torque_Nm=break_torque, q_arm_initial=q_arm_initial, loggers=loggers, meshcat=meshcat,
-                   visualizer=visualizer, faults=faults, blocks=blocks)
+                   visualizer=visualizer, faults=faults, blocks=blocks, clocks=clocks, buffers=buffers)
+
 
 
 def _default_break_torque(spec) -> float:

@@ -126,7 +126,7 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
                      potentiometer_noise_std_rad: float = 0.0, tendon_resolution_Nm: float = 0.0,
                      tendon_noise_std_Nm: float = 0.0, tendon_offset_std_Nm: float = 0.0, noise_seed: int = 0,
                      break_torque_calibration_error: float = 0.0, name: str = "hand",
-                     zero_feedforward: bool = False, splice=None) -> HandSystems:
+                     zero_feedforward: bool = False, splice=None, sensor_clock=None, servo_clock=None) -> HandSystems:
     """Adds the sub-diagram ``name`` of drives, primary sensors and servo for the hand in
     ``plant`` (finalised, in ``builder``) and connects it to the plant. Returns the
     :class:`HandSystems`.
@@ -141,7 +141,10 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     the sub-diagram is connected and before its ports are exported, with the leaf-port
     :class:`HandSystems`: it may insert systems between the leaves (and replace entries of
     ``hand_systems.outputs`` by their outputs) and returns what it added by name
-    (:attr:`HandSystems.spliced`).
+    (:attr:`HandSystems.spliced`). ``sensor_clock`` and ``servo_clock``
+    (:class:`~hand_drake.params.rates.MachineClock`, the PC/AT's; default: the servo period
+    from t = 0 and half a period later) set when the primary sensors sample and the servo
+    computes.
     """
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
@@ -191,13 +194,13 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
         builder.ExportOutput(zero.get_output_port(), "actuation")
 
     encoders = builder.AddNamedSystem("hand_encoders", MotorEncoders(
-        p.motor.encoder_counts_per_rev, period_s=servo_params.period_s))
+        p.motor.encoder_counts_per_rev, period_s=servo_params.period_s, clock=sensor_clock))
     potentiometers = builder.AddNamedSystem("hand_potentiometers", JointPotentiometers(
         model, period_s=servo_params.period_s, resolution_rad=potentiometer_resolution_rad,
-        noise_std_rad=potentiometer_noise_std_rad, seed=noise_seed))
+        noise_std_rad=potentiometer_noise_std_rad, seed=noise_seed, clock=sensor_clock))
     tendon = builder.AddNamedSystem("hand_tendon_tension", TendonTension(
         period_s=servo_params.period_s, resolution_Nm=tendon_resolution_Nm, noise_std_Nm=tendon_noise_std_Nm,
-        offset_std_Nm=tendon_offset_std_Nm, seed=noise_seed + 1))
+        offset_std_Nm=tendon_offset_std_Nm, seed=noise_seed + 1, clock=sensor_clock))
     hand_state(potentiometers.GetInputPort("hand_state"))
     for motor, drive in zip(MOTORS, drives):
         builder.Connect(drive.GetOutputPort("motor_state"), encoders.GetInputPort(f"motor_state_{motor}"))
@@ -210,7 +213,7 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     servo = builder.AddNamedSystem("hand_servo", HandServo(
         p.motor.peak_torque_Nm, p.motor.viscous_damping_Nm_s_per_rad, servo_params, break_torque_Nm=initial_break,
         potentiometer_resolution_rad=potentiometer_resolution_rad,
-        potentiometer_noise_std_rad=potentiometer_noise_std_rad))
+        potentiometer_noise_std_rad=potentiometer_noise_std_rad, clock=servo_clock))
     builder.Connect(encoders.GetOutputPort("motor_position_measured"), servo.GetInputPort("motor_position_measured"))
     builder.Connect(tendon.GetOutputPort("tendon_torque_measured"), servo.GetInputPort("tendon_torque_measured"))
     builder.Connect(potentiometers.GetOutputPort("joint_position_measured"),

@@ -56,15 +56,16 @@ def add_block(builder, name: str, system):
 
 
 def add_puma_controller(builder, plant, puma, *, payload=None, params: PumaControllerParams | None = None,
-                        X_ET=None, block_name: str | None = None):
+                        X_ET=None, block_name: str | None = None, clock=None):
     """The 7 ms PUMA controller (named ``puma_controller``) closing the loop on the arm
     instance ``puma`` of ``plant``: its model of the arm carries ``payload`` (SpatialInertia
     about the flange, or None); ``X_ET`` is the tool frame in the flange frame. With
     ``block_name`` the controller sits in a sub-diagram of that name exporting its ports.
     Returns ``(controller, wired)``: the LeafSystem, and the system whose ports are wired
-    (the controller itself, or its sub-diagram)."""
+    (the controller itself, or its sub-diagram). ``clock`` (a MachineClock) sets its ticks'
+    phase and period (default: the nominal period from t = 0)."""
     controller = PumaController(make_puma_controller_plant(payload),
-                                PumaControllerParams() if params is None else params, X_ET=X_ET)
+                                PumaControllerParams() if params is None else params, X_ET=X_ET, clock=clock)
     controller.set_name("puma_controller")
     wired = builder.AddSystem(controller) if block_name is None else add_block(builder, block_name, controller)
     builder.Connect(plant.get_state_output_port(puma), wired.GetInputPort("state_measured"))

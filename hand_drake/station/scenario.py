@@ -63,11 +63,27 @@ class PlantConfig:
 
 @dataclass(frozen=True)
 class RatesConfig:
-    """Controller periods (App. C, Fig. 27)."""
+    """Controller periods (App. C, Fig. 27) and whether the machines run phase-locked.
+
+    ``free_running``: each machine (the PC/AT's servo and primary sensors, the PUMA
+    controller, the VAXstation supervisor, the secondary sensors' electronics) ticks on a
+    clock of its own, with a phase drawn within its period and a rate error drawn within
+    ± ``clock_rate_tolerance_ppm`` (ppm), both from the scenario's seed, and the
+    supervisor's commands reach the servo and the PUMA controller through a buffer each
+    (:mod:`hand_drake.station.clocks`). Off by default: every clock ticks from t = 0 on its
+    nominal period (App. C: "it is convenient to run [them] at a multiple of this")."""
 
     hand_servo_period_s: float = _RATES.hand_servo_period_s
     puma_controller_period_s: float = _RATES.puma_controller_period_s
     supervisor_period_s: float = _RATES.supervisor_period_s
+    free_running: bool = False
+    clock_rate_tolerance_ppm: float = _RATES.clock_rate_tolerance_ppm
+
+    def __post_init__(self):
+        if not isinstance(self.free_running, bool):
+            raise InputError(f"scenario.rates.free_running must be true or false, got {self.free_running!r}")
+        require_finite_in_range("scenario.rates.clock_rate_tolerance_ppm", self.clock_rate_tolerance_ppm,
+                                0.0, 10000.0, unit="ppm")
 
 
 @dataclass(frozen=True)
