@@ -207,6 +207,10 @@ SCENARIO_CASES = [
      r"scenario\.sensors\.force_torque_force_noise_std_N must be in \[0, 10\] N, got -0\.1 N"),
     ({"sensors": {"force_torque_moment_noise_std_Nm": 3.0}},
      r"scenario\.sensors\.force_torque_moment_noise_std_Nm must be in \[0, 1\] N·m, got 3 N·m"),
+    # The free-running machines (hand_drake/station/clocks.py).
+    ({"rates": {"free_running": "yes"}}, r"scenario\.rates\.free_running must be true or false, got 'yes'"),
+    ({"rates": {"free_running": True, "clock_rate_tolerance_ppm": -5.0}},
+     r"scenario\.rates\.clock_rate_tolerance_ppm must be in \[0, 10000\] ppm, got -5 ppm"),
 ]
 
 

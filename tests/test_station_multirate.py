@@ -7,7 +7,9 @@ one ``_update`` callback, which the test wraps to record the context time of eac
 Phases: the sensors, the PUMA controller and the supervisor fire at whole multiples of their
 periods; the hand servo fires half a period after its encoders sample (its computation
 delay, one plant step: HandServo docstring), and the drives half a plant step after each
-plant step (the breakaway clutch's wheel loop, breakaway_clutch docstring).
+plant step (the breakaway clutch's wheel loop, breakaway_clutch docstring). Free-running
+(``rates: {free_running: true}``), each machine fires on its own seeded clock instead
+(hand_drake/station/clocks.py): the same schedule with each clock's phase and tick period.
 """
 
 from collections import defaultdict
@@ -19,6 +21,7 @@ from pydrake.systems.framework import EventStatus
 
 from hand_drake.benchmarks.profile import wrapped_updates
 from hand_drake.station.builder import build_station
+from hand_drake.station.clocks import station_clocks
 from hand_drake.station.scenario import Scenario, scenario_from_data
 
 DURATION_S = 0.2
@@ -40,9 +43,19 @@ def logged_update_times():
         yield times
 
 
-def _expected_schedule(scenario):
-    """{system name prefix: (period s, phase s)} of the default station."""
+def _expected_schedule(scenario, clocks=None):
+    """{system name prefix: (period s, phase s)} of the default station, or of one built
+    with ``clocks`` (a StationClocks)."""
     r, h = scenario.rates, scenario.plant.time_step_s
+    if clocks is not None:
+        def tick(name):
+            clock = getattr(clocks, name)
+            return clock.tick_period_s, clock.offset_s
+        return {"hand_encoders": tick("hand_sensors"), "hand_potentiometers": tick("hand_sensors"),
+                "hand_tendon_tension": tick("hand_sensors"), "hand_servo": tick("hand_servo"),
+                "hand_drive_": (h, h / 2.0), "puma_controller": tick("puma_controller"),
+                "supervisor": tick("supervisor"), "_tactile": tick("secondary_sensors"),
+                "_tip_ft": tick("secondary_sensors")}
     servo, arm, supervisor = r.hand_servo_period_s, r.puma_controller_period_s, r.supervisor_period_s
     return {"hand_encoders": (servo, 0.0), "hand_potentiometers": (servo, 0.0), "hand_tendon_tension": (servo, 0.0),
             "hand_servo": (servo, servo / 2.0), "hand_drive_": (h, h / 2.0), "puma_controller": (arm, 0.0),
@@ -55,14 +68,16 @@ def _schedule_of(name, schedule):
     return matches[0]
 
 
-@pytest.mark.parametrize("supervisor_period_s", [0.028, 0.014])
-def test_every_discrete_event_fires_on_its_own_period(supervisor_period_s):
-    scenario = scenario_from_data({"rates": {"supervisor_period_s": supervisor_period_s}})
-    schedule = _expected_schedule(scenario)
+@pytest.mark.parametrize("supervisor_period_s, free_running, seed",
+                         [(0.028, False, 0), (0.014, False, 0), (0.028, True, 0), (0.014, True, 5)])
+def test_every_discrete_event_fires_on_its_own_period(supervisor_period_s, free_running, seed):
+    scenario = scenario_from_data({"seed": seed, "rates": {"supervisor_period_s": supervisor_period_s,
+                                                           "free_running": free_running}})
     with logged_update_times() as times:
         station = build_station(scenario)
         simulator = station.create_simulator()
         simulator.AdvanceTo(DURATION_S)
+    schedule = _expected_schedule(scenario, station.clocks if free_running else None)
     assert {"hand_servo", "puma_controller", "supervisor", "hand_encoders", "hand_drive_thumb"} <= set(times)
     for name, logged in times.items():
         period, phase = _schedule_of(name, schedule)
@@ -99,13 +114,19 @@ def change_times(scenario, ports, duration_s):
     return changes
 
 
-def test_controller_outputs_change_only_at_their_own_rates():
-    scenario = Scenario()
-    r = scenario.rates
-    servo_phase = r.hand_servo_period_s / 2.0
-    ports = {"hand.motor_torque_commanded": (r.hand_servo_period_s, servo_phase),
-             "puma.torque_commanded": (r.puma_controller_period_s, 0.0),
-             "supervisor.servo_setpoint": (r.supervisor_period_s, 0.0)}
+@pytest.mark.parametrize("free_running", [False, True])
+def test_controller_outputs_change_only_at_their_own_rates(free_running):
+    scenario = scenario_from_data({"seed": 2, "rates": {"free_running": free_running}})
+    clocks = station_clocks(scenario.rates, scenario.seed)
+    ports = {"hand.motor_torque_commanded": clocks.hand_servo, "puma.torque_commanded": clocks.puma_controller,
+             "supervisor.servo_setpoint": clocks.supervisor}
+    if not free_running:  # the station's phase-locked schedule, as the thesis' rates give it
+        r = scenario.rates
+        assert {name: (c.tick_period_s, c.offset_s) for name, c in ports.items()} == {
+            "hand.motor_torque_commanded": (r.hand_servo_period_s, r.hand_servo_period_s / 2.0),
+            "puma.torque_commanded": (r.puma_controller_period_s, 0.0),
+            "supervisor.servo_setpoint": (r.supervisor_period_s, 0.0)}
+    ports = {name: (c.tick_period_s, c.offset_s) for name, c in ports.items()}
     changes = change_times(scenario, list(ports), 0.5)
     for name, (period, phase) in ports.items():
         assert changes[name], f"{name} never changed in 0.5 s"

@@ -52,5 +52,6 @@ class MachineClock:
         return self.period_s * (1.0 + self.rate_error)
 
     def sample_index(self, time_s: float) -> int:
-        """The index k of the tick at ``time_s`` (s), for seeding per-sample noise."""
-        return round((time_s - self.offset_s) / self.tick_period_s)
+        """The index k of the tick at ``time_s`` (s), for seeding per-sample noise; 0 for a
+        sample taken before the first tick (the initial reading at t = 0)."""
+        return max(0, round((time_s - self.offset_s) / self.tick_period_s))
