@@ -94,7 +94,12 @@ class Motor:
       average speed. The no-load speed is set 10 % above that so the servo has headroom.
     * torque: 50 N dynamic fingertip force (App. A) on the link-2 lever (5.5 cm) is
       2.75 N·m at joint 2, which the motor gives through G2 = 96 at 65 % efficiency:
-      2.75 / (96 · 0.65) = 0.044 N·m peak.
+      2.75 / (96 · 0.65) = 0.044 N·m peak. That sizing gives the whole motor torque to
+      joint 2, i.e. τ_break → 0: in a squeeze after breakaway the slipping clutch takes
+      τ_break/(G1 η) of it (Eq. 1), so the fingertip force is
+      :meth:`UPennHandParams.squeeze_fingertip_force_N`, 50 N at τ_break = 0.8 N·m only
+      3.09 cm out along link 2 (28 N at the tip); the README's "Fingertip force" gives the
+      derivation and what 50 N at the tip would need.
     """
 
     peak_torque_Nm: float = 0.044
@@ -383,6 +388,21 @@ class UPennHandParams:
     def joint2_static_limit_Nm(self) -> float:
         """Joint-2 torque the non-backdrivable worm holds: 225 N on the link-2 lever."""
         return self.fingertip_force_static_N * self.finger.link2_length_m
+
+    def squeeze_joint2_torque_Nm(self, break_torque_Nm: float, motor_torque_Nm: float | None = None) -> float:
+        """Joint-2 torque (N·m) a squeeze gives after breakaway: Eq. 1 (ch. 4) with the
+        worms' efficiency η, τ2 = G2 (η τ_motor − τ_break / G1); ``motor_torque_Nm``
+        defaults to the motor's peak (0.044 N·m: 2.7456 − 1.5 τ_break)."""
+        g = self.gear_train
+        tau_m = self.motor.peak_torque_Nm if motor_torque_Nm is None else motor_torque_Nm
+        return g.joint2_ratio * (g.worm_efficiency * tau_m - break_torque_Nm / g.joint1_ratio)
+
+    def squeeze_fingertip_force_N(self, break_torque_Nm: float, lever_m: float,
+                                  motor_torque_Nm: float | None = None) -> float:
+        """Fingertip force (N) of that squeeze on a contact ``lever_m`` (m) out along link 2
+        from joint 2, pressing normal to the pad: τ2 / lever (link 2's statics, its weight
+        aside)."""
+        return self.squeeze_joint2_torque_Nm(break_torque_Nm, motor_torque_Nm) / lever_m
 
 
 def grasp_mode_palm_angle(mode: str) -> float:
