@@ -82,9 +82,9 @@ def free_running_clocks(*, hand_servo_period_s: float, puma_controller_period_s:
 
 def station_clocks(rates, seed: int) -> StationClocks:
     """The clocks for a scenario's ``rates`` (a RatesConfig) and ``seed``."""
-    periods = dict(hand_servo_period_s=rates.hand_servo_period_s,
-                   puma_controller_period_s=rates.puma_controller_period_s,
-                   supervisor_period_s=rates.supervisor_period_s)
+    periods = {"hand_servo_period_s": rates.hand_servo_period_s,
+               "puma_controller_period_s": rates.puma_controller_period_s,
+               "supervisor_period_s": rates.supervisor_period_s}
     if not rates.free_running:
         return phase_locked_clocks(**periods)
     return free_running_clocks(**periods, clock_rate_tolerance_ppm=rates.clock_rate_tolerance_ppm, seed=seed)
