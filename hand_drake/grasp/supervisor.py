@@ -39,6 +39,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from hand_drake.control.arm_command import ArmCommand
+from hand_drake.errors import InputError
 from hand_drake.grasp.approach import X_EH as default_X_EH
 from hand_drake.grasp.observation import Observation
 from hand_drake.grasp.sequencer import Sequencer, SequencerState
@@ -71,7 +72,7 @@ class Supervisor(LeafSystem):
         self.period_s = float(period_s)
         self.clock = MachineClock(self.period_s) if clock is None else clock
         if self.clock.period_s != self.period_s or self.clock.offset_s < 0.0:
-            raise ValueError(f"supervisor clock must have the nominal period {self.period_s!r} s, got {self.clock!r}")
+            raise InputError(f"supervisor clock must have the nominal period {self.period_s!r} s, got {self.clock!r}")
         self._X_EH = default_X_EH(hand_model.params) if X_EH is None else np.asarray(X_EH)
         self._plant = plant
         self._palm_body_index = hand_model.frames["hand_palm"].body().index()
