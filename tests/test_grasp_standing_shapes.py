@@ -1,7 +1,8 @@
 """Standing shapes other than the can in the cylindrical wrap (issue 11): the box face-on
 and edge-on, and placements of the catalogue's prisms and a prism of the user's own where
 the Fig. 20 program of before (blind 5° groping, Eq. 6 alone, the told centre) failed:
-run out of time after 8 attempts, tripped the arm's panic line or gave up. Measured
+run out of time after 8 attempts, tripped the arm's panic line or gave up, or (the user's
+triangle) never sensed the thumb it stopped. Measured
 outcome: held (lifted >= 10 cm, < 5 mm and < 5° of motion in the palm) within the episode's
 60 s, the panic line untouched."""
 
@@ -27,6 +28,10 @@ PLACEMENTS = {
     "irregular, trial 14": ("irregular_prism", 0.5996, 0.0209, -69.7),  # did not finish in 60 s
     "irregular, trial 3": ("irregular_prism", 0.6416, -0.0107, -65.9),  # did not finish in 60 s
     "octagon (user's), trial 2": ("octagon_9cm", 0.6141, 0.0061, -127.8),  # arm panic at attempt 6
+    # The user's triangle: its face meets the thumb's link 1 beyond the array (no attempt of
+    # 8 sensed the thumb: "stalled without sensing contact"); the breakaway tells it.
+    "triangle (user's), trial 5": ("triangle_6cm", 0.622864943610015, -0.0053137117290316255, -47.194828309015094,
+                                   820631028),
 }
 
 
