@@ -11,7 +11,7 @@ from hand_drake.errors import InputError
 from hand_drake.hand.hand_model import (
     ACTUATED_JOINTS, FINGER_GEOMETRIES, PALM_JOINTS, SENSOR_FRAMES, add_upenn_hand, set_grasp_mode)
 from hand_drake.hand.upenn_hand_sdf import generate_model, generate_sdf, mesh_path, model_path
-from hand_drake.params.upenn_hand import FINGERS, GRASP_MODES, UPennHandParams, fingertip_collision_names
+from hand_drake.params.upenn_hand import FINGERS, GRASP_MODES, UPennHandParams
 from hand_drake.units import CM, DEG
 
 
@@ -163,11 +163,9 @@ def test_taxel_grids_fit_on_their_pads(finalized):
         assert link1[1] >= 6 * 2.5e-3 and link1[2] >= 12 * 2.5e-3
         tip_pad = extent(f"hand_{finger}_tip_pad")
         assert tip_pad[1] >= 6 * 2.5e-3 and tip_pad[2] >= 9 * 2.5e-3 - 1e-12
-        # The tip collides as two barrels side by side (a soft tip's patch, two points).
-        halves = [extent(n) for n in fingertip_collision_names(finger)]
-        for tip in halves:
-            assert tip[0] / 2 == pytest.approx(6e-3)  # each barrel's waist is the 6 mm tip radius
-        assert sum(tip[1] for tip in halves) >= 11 * 1.25e-3
+        tip = extent(f"hand_{finger}_tip")
+        assert tip[0] / 2 == pytest.approx(6e-3)  # the barrel's waist is the 6 mm tip radius
+        assert tip[1] >= 11 * 1.25e-3
         assert 15 * 1.25e-3 <= math.pi * tip[0] / 2  # 15 taxels around fit in half a turn
 
 
@@ -183,13 +181,12 @@ def test_collision_geometry_is_named_and_filtered_as_documented(finalized):
     def filtered(a, b):
         return inspector.CollisionFiltered(model.geometry_id(a), model.geometry_id(b))
 
-    assert filtered("hand_palm_pad", "hand_thumb_tip_plus_y")
-    assert filtered("hand_thumb_link1_pad", "hand_thumb_tip_minus_y")
-    assert filtered("hand_thumb_tip_plus_y", "hand_thumb_tip_minus_y")
+    assert filtered("hand_palm_pad", "hand_thumb_tip")
+    assert filtered("hand_thumb_link1_pad", "hand_thumb_tip")
     assert filtered("hand_finger_a_base_shell", "hand_finger_b_link1_back")
     # Different fingers' links do collide: the pinch squeezes the movable fingers' sides.
     assert not filtered("hand_finger_a_link1_back", "hand_finger_b_link1_back")
-    assert not filtered("hand_thumb_tip_plus_y", "hand_finger_a_tip_minus_y")
+    assert not filtered("hand_thumb_tip", "hand_finger_a_tip")
 
 
 def test_grasp_mode_presets_turn_the_movable_fingers(finalized):

@@ -12,7 +12,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from hand_drake.errors import InputError
-from hand_drake.params.upenn_hand import FINGERS, fingertip_collision_names
+from hand_drake.params.upenn_hand import FINGERS
 from hand_drake.sensors import upenn_hand_sensors as hand_sensors
 
 FRICTION = CoulombFriction(0.8, 0.6)
@@ -34,7 +34,7 @@ def test_arrays_have_the_taxel_counts_and_pitches_of_appendix_c():
     assert sum(c.num_taxels for c in arrays.values()) == 630 + 3 * (72 + 165 + 54)
     sensors = hand_sensors.force_torque_sensors()
     assert [s.frame_name for s in sensors] == [f"hand_{f}_tip_ft" for f in FINGERS]
-    assert sensors[0].geometry_names == ("hand_thumb_tip_pad", "hand_thumb_tip_plus_y", "hand_thumb_tip_minus_y")
+    assert sensors[0].geometry_names == ("hand_thumb_tip_pad", "hand_thumb_tip")
 
 
 def test_model_instance_scopes_every_name():
@@ -78,10 +78,8 @@ def _stand_in_hand():
         link2 = welded(f"hand_{finger}_link2", RigidTransform([0.1, y, -TIP_RADIUS_M]))
         plant.RegisterCollisionGeometry(link2, RigidTransform([-0.0125, 0, 0]), Box(0.025, 0.02, 2 * TIP_RADIUS_M),
                                         f"hand_{finger}_tip_pad", FRICTION)
-        for name, side in zip(fingertip_collision_names(finger), (1.0, -1.0)):  # the tip's two barrels
-            plant.RegisterCollisionGeometry(link2, RigidTransform(RotationMatrix.MakeXRotation(-np.pi / 2),
-                                                                  [0.0, side * 0.0035, 0.0]),
-                                            Cylinder(TIP_RADIUS_M, 0.007), name, FRICTION)
+        plant.RegisterCollisionGeometry(link2, RigidTransform(RotationMatrix.MakeXRotation(-np.pi / 2)),
+                                        Cylinder(TIP_RADIUS_M, 0.014), f"hand_{finger}_tip", FRICTION)
         plant.AddFrame(FixedOffsetFrame(f"hand_{finger}_tip_tactile", link2.body_frame(), RigidTransform()))
         plant.AddFrame(FixedOffsetFrame(f"hand_{finger}_tip_ft", link2.body_frame(),
                                         RigidTransform(RotationMatrix.MakeZRotation(np.pi / 2), [-0.025, 0, 0])))

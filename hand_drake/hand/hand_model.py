@@ -26,7 +26,7 @@ PALM_JOINTS = ("hand_palm_joint_a", "hand_palm_joint_b")
 # Actuated joints in the plant's actuator order (the model file fixes it, JOINT_ORDER).
 ACTUATED_JOINTS = JOINT_ORDER[:-1]
 # Collision geometry names on each finger (see the model README).
-FINGER_GEOMETRIES = ("link1_pad", "link1_back", "link2_pad", "link2_back", "tip_pad", "tip_plus_y", "tip_minus_y")
+FINGER_GEOMETRIES = ("link1_pad", "link1_back", "link2_pad", "link2_back", "tip_pad", "tip")
 SENSOR_FRAMES = ("hand_palm_tactile",) + tuple(
     f"hand_{f}_{s}" for f in FINGERS for s in ("link1_tactile", "tip_tactile", "tip_ft"))
 

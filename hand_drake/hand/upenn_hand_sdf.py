@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from hand_drake.io import atomic_write_text
-from hand_drake.params.upenn_hand import FINGERS, UPennHandParams, fingertip_collision_names
+from hand_drake.params.upenn_hand import FINGERS, UPennHandParams
 from hand_drake.parsing import MODELS_DIR
 
 MODEL_RELATIVE_PATH = "upenn_hand/upenn_hand.sdf"
@@ -130,27 +130,18 @@ class _SdfWriter:
         self._geometry(link, "collision", name, box.centre, (0, 0, 0), ("mesh", f"{MESH_DIR}/{mesh}.obj"), None,
                        surface)
 
-    def split_tip(self, link, finger, centre, radius, length, color, surface, mesh):
-        """The fingertip: a cylinder about the body's y axis (visual ``hand_<finger>_tip``)
-        that collides as two barrels side by side (:func:`fingertip_collision_names`),
-        each half its width with its radius smaller towards its own ends by the width
-        crown. A soft tip pressed on a face touches it over a patch across its width,
-        which resists a twist about the contact normal (the antipodal closure test's soft
-        contacts); point contact gives one point per pair of geometries, so one barrel
-        would meet a face at one point, and two opposed tips would hold a small cube on
-        one line about which it swings freely."""
-        self._geometry(link, "visual", f"hand_{finger}_tip", centre, (math.pi / 2, 0, 0),
-                       ("cylinder", radius, length), color)
+    def crowned_tip(self, link, name, centre, radius, length, color, surface, mesh):
+        """The fingertip: a cylinder about the body's y axis that collides as a barrel,
+        its radius smaller towards the ends by the width crown."""
+        self._geometry(link, "visual", name, centre, (math.pi / 2, 0, 0), ("cylinder", radius, length), color)
         sag = self.p.contact.pad_crown_width_m
         points = []
         for u in np.linspace(-1.0, 1.0, 9):
             r = radius - sag * u * u
             for a in np.linspace(0.0, 2 * math.pi, 36, endpoint=False):
-                points.append([r * math.cos(a), 0.25 * length * u, r * math.sin(a)])
+                points.append([r * math.cos(a), 0.5 * length * u, r * math.sin(a)])
         self.meshes[mesh] = _convex_obj(np.array(points))
-        for name, side in zip(fingertip_collision_names(finger), (1.0, -1.0)):
-            xyz = (centre[0], centre[1] + side * 0.25 * length, centre[2])
-            self._geometry(link, "collision", name, xyz, (0, 0, 0), ("mesh", f"{MESH_DIR}/{mesh}.obj"), None, surface)
+        self._geometry(link, "collision", name, centre, (0, 0, 0), ("mesh", f"{MESH_DIR}/{mesh}.obj"), None, surface)
 
     def cylinder_y(self, link, name, centre, radius, length, color, surface=None):
         """A cylinder whose axis is the body's y axis."""
@@ -343,7 +334,8 @@ class _SdfWriter:
                          "link2_pad", 0, 2, _PAD_RUBBER, pad)
         self.crowned_pad(lk2, f"hand_{name}_tip_pad", _Box(pad_x, body2.y, (flat_start_z, tip_centre_z)),
                          "tip_pad", 0, 2, _PAD_RUBBER, pad)
-        self.split_tip(lk2, name, (half_t - tip_r, 0, tip_centre_z), tip_r, w2, _PAD_RUBBER, pad, "tip")
+        self.crowned_tip(lk2, f"hand_{name}_tip", (half_t - tip_r, 0, tip_centre_z), tip_r, w2, _PAD_RUBBER, pad,
+                         "tip")
         self.revolute(f"hand_{name}_joint_2", link1, link2, (0, 1, 0), f.joint2_open_rad, f.joint2_closed_rad,
                       p.joint2_static_limit_Nm, (lock.joint2_stiffness_Nm_per_rad, lock.joint2_damping_Nm_s_per_rad))
         # Tactile and force/moment frames: x along the link, z out of the palmar surface.

@@ -45,12 +45,6 @@ def check_finger(finger: str) -> str:
     return finger
 
 
-def fingertip_collision_names(finger: str) -> tuple:
-    """The fingertip's two collision barrels, on +y and −y of link 2 (the hand model's
-    ``split_tip``: a soft tip's contact patch across its width, as two points)."""
-    return (f"hand_{finger}_tip_plus_y", f"hand_{finger}_tip_minus_y")
-
-
 @dataclass(frozen=True)
 class GearTrain:
     """One finger's drive (App. B, last paragraph; ch. 4, Fig. 13).

@@ -41,7 +41,7 @@ from __future__ import annotations
 import math
 
 from hand_drake.params.rates import Rates
-from hand_drake.params.upenn_hand import FINGERS, FingerGeometry, check_finger, fingertip_collision_names
+from hand_drake.params.upenn_hand import FINGERS, FingerGeometry, check_finger
 from hand_drake.sensors.attachment import add_sensor
 from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque, ForceTorqueSensorConfig
 from hand_drake.sensors.imperfections import ForceTorqueNoise, TaxelImperfection
@@ -90,7 +90,7 @@ def tip_curved_array(finger: str, model_instance: str | None = None) -> TactileA
         frame_name=_scoped(f"hand_{finger}_tip_tactile", model_instance),
         rows=11, cols=15, pitch_m=TIP_TAXEL_PITCH_M,
         patch="cylindrical", radius_m=FingerGeometry().tip_radius_m, arc_center_rad=math.pi / 2,
-        geometry_names=tuple(_scoped(n, model_instance) for n in fingertip_collision_names(finger)))
+        geometry_names=(_scoped(f"hand_{finger}_tip", model_instance),))
 
 
 def tip_force_torque(finger: str, model_instance: str | None = None) -> ForceTorqueSensorConfig:
@@ -98,8 +98,8 @@ def tip_force_torque(finger: str, model_instance: str | None = None) -> ForceTor
     name = f"hand_{check_finger(finger)}_tip_ft"
     return ForceTorqueSensorConfig(
         name=name, frame_name=_scoped(name, model_instance),
-        geometry_names=tuple(_scoped(n, model_instance)
-                             for n in (f"hand_{finger}_tip_pad",) + fingertip_collision_names(finger)))
+        geometry_names=(_scoped(f"hand_{finger}_tip_pad", model_instance),
+                        _scoped(f"hand_{finger}_tip", model_instance)))
 
 
 def tactile_arrays(model_instance: str | None = None, fingers=FINGERS) -> tuple:
