@@ -175,6 +175,17 @@ def test_encoder_noise_is_whole_counts_seeded_and_of_the_given_size():
     assert np.allclose(reading, 0.1 + noise.noise_counts(0.7) * 2 * np.pi / 4000)
 
 
+def test_every_servo_tick_reads_its_own_encoder_noise_sample():
+    """The servo reads half a period after each plant step: consecutive ticks must not
+    share a sample (round-half-to-even paired them), and readers at one time agree."""
+    period = 0.00175
+    noise = EncoderNoise(4, rad_per_count=2 * np.pi / 4000, noise_std_counts=3.0, period_s=period, seed=5)
+    ticks = [noise.noise_counts((k + 0.5) * period) for k in range(200)]
+    repeats = sum(np.array_equal(a, b) for a, b in zip(ticks, ticks[1:]))
+    assert repeats <= 2  # chance only: P(4 equal whole-count draws) is tiny
+    assert np.array_equal(noise.noise_counts(16 * period), noise.noise_counts(16 * period * (1 + 1e-12)))
+
+
 def test_the_knock_delivers_its_impulse_in_its_window_only():
     from pydrake.multibody.tree import BodyIndex
     from pydrake.systems.analysis import Simulator

@@ -41,14 +41,21 @@ from hand_drake.params.upenn_hand import MOTORS
 PALM_ARRAY = "hand_palm_tactile"
 
 
+# A reading at t = k·period exactly (to rounding) belongs to sample k.
+SAMPLE_INDEX_TOLERANCE = 1e-6
+
+
 class EncoderNoise(LeafSystem):
     """Encoder angles plus whole-count noise.
 
     Input ``motor_position_measured`` (n, rad: the encoders' count angles). Output
     ``motor_position_measured`` (n, rad): the input plus ``round(N(0, σ²))`` counts each,
-    σ = ``noise_std_counts``. The noise of sample k (k = round(t / period_s)) is drawn from
-    a generator seeded with (seed, k), so every reader at one time sees the same reading
-    and a run repeats exactly. The output is computed when read, i.e. at the servo's rate.
+    σ = ``noise_std_counts``. The noise of sample k (k = ⌊t / period_s⌋, the period the
+    reading falls in) is drawn from a generator seeded with (seed, k), so every reader at
+    one time sees the same reading and a run repeats exactly. The output is computed when
+    read, i.e. at the servo's rate. (The servo reads half a period after the plant steps;
+    k = round(t / period_s) rounded those half-way times to even, so that pairs of servo
+    ticks shared one noise sample.)
     """
 
     def __init__(self, size: int, *, rad_per_count: float, noise_std_counts: float, period_s: float, seed: int):
@@ -61,7 +68,7 @@ class EncoderNoise(LeafSystem):
         self.DeclareVectorOutputPort("motor_position_measured", size, self._calc)
 
     def noise_counts(self, time_s: float) -> np.ndarray:
-        k = int(round(time_s / self._period))
+        k = math.floor(time_s / self._period + SAMPLE_INDEX_TOLERANCE)
         rng = np.random.default_rng([self._seed, k])
         return np.round(rng.normal(0.0, self._std, self._in.size()))
 
