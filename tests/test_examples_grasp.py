@@ -65,3 +65,16 @@ def test_the_tip_example_runs_headless_and_prints_its_outcome():
     assert out.returncode == 0, out.stdout + out.stderr
     assert "small_cube in tip mode" in out.stdout and "SUCCESS" in out.stdout
     assert "closure: antipodal soft fingertips" in out.stdout
+
+
+def test_mode_table_example_runs_each_modes_default_then_the_egg_and_the_hammer():
+    module = _load("12_mode_table")
+    rows = module.scenarios()
+    assert [mode for mode, _ in rows] == ["cylindrical", "spherical", "tip", "hook", "pinch", "spherical", "spherical"]
+    assert [s.object.name for _, s in rows] == [None] * 5 + ["egg", "hammer"]
+    assert all(s.seed == Scenario().seed for _, s in rows)
+    report = {"object": "egg", "success": True, "failure_reason": "", "attempts": 1, "lift_height_m": 0.12,
+              "object_slip_m": 2.3e-4, "break_torque": 0.25, "max_contact_force_N": 9.2, "crush_force_limit_N": 25.0,
+              "sim_time_s": 8.5}
+    assert module.table_row("spherical", report) == "| spherical | egg | held | 1 | 12.0 | 0.23 | 0.25 | 9.2 (crush limit 25) | 8.5 |"
+

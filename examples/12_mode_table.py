@@ -1,0 +1,45 @@
+"""Example 12: the README's table of the five grasp modes (Fig. 7), the egg and the hammer.
+
+One episode of each mode's default object, then the egg and the hammer in their own mode
+(spherical), all at the default spot with seed 0 and the default sensor model; prints one
+Markdown row per episode (result, attempts, lift, slip relative to the palm, τ_break, the
+largest contact force, simulated time). Takes about a minute of simulated time:
+
+    python examples/12_mode_table.py
+"""
+
+from hand_drake.episode.runner import run_episode
+from hand_drake.station.scenario import Scenario, with_overrides
+
+HEADER = ("| mode | object | result | attempts | lift (cm) | slip rel. palm (mm) | τ_break (N·m) | "
+          "largest contact force (N) | simulated s |\n|---|---|---|---|---|---|---|---|---|")
+
+
+def scenarios() -> list:
+    """(mode, scenario) per row: each mode's default object, then the egg and the hammer."""
+    rows = [(mode, with_overrides(Scenario(), hand={"mode": mode}))
+            for mode in ("cylindrical", "spherical", "tip", "hook", "pinch")]
+    return rows + [("spherical", with_overrides(Scenario(), object={"name": name})) for name in ("egg", "hammer")]
+
+
+def table_row(mode: str, report: dict) -> str:
+    crush = report["crush_force_limit_N"]
+    result = "held" if report["success"] else f"failed: {report['failure_reason']}"
+    force = f"{report['max_contact_force_N']:.1f}" + (f" (crush limit {crush:g})" if crush else "")
+    return (f"| {mode} | {report['object']} | {result} | {report['attempts']} | {report['lift_height_m'] * 100:.1f} | "
+            f"{report['object_slip_m'] * 1e3:.2f} | {report['break_torque']:.2f} | {force} | "
+            f"{report['sim_time_s']:.1f} |")
+
+
+def main() -> int:
+    print(HEADER)
+    ok = True
+    for mode, scenario in scenarios():
+        report = run_episode(scenario).report
+        print(table_row(mode, report), flush=True)
+        ok = ok and report["success"]
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
