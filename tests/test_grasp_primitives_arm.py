@@ -210,28 +210,9 @@ def test_a_lift_goes_up_and_ends_when_the_line_is_done():
     assert outcome.success and outcome.detail == "moved 0.120 m up"
 
 
-def test_a_lift_that_loses_a_finger_contact_for_three_ticks_and_closes_it_fails():
+def test_a_lift_that_loses_a_finger_contact_for_three_ticks_fails():
     run = Run("retract", params={"direction": "up"}).start(observe(0.0, **_contacts()))
-    # finger_a's arrays lose the object and the squeeze closes it on by 3°.
-    lost = dict(_contacts((True, False, True)), finger_q2=np.radians([0.0, 3.0, 0.0]))
-    assert run.step(observe(0.3, arm_v=FAST, **lost)) is None
-    assert run.step(observe(0.328, arm_v=FAST, **lost)) is None
-    outcome = run.step(observe(0.356, arm_v=FAST, **lost))
-    assert not outcome.success and outcome.detail == "object slipped: 1 finger(s) lost contact and closed on"
-
-
-def test_a_squeezing_finger_that_loses_sensed_contact_but_stays_put_still_holds():
-    """Its contact moved off the arrays; the object still stops it (0.1° of settling)."""
-    run = Run("retract", params={"direction": "up"}).start(observe(0.0, **_contacts()))
-    settled = dict(_contacts((True, False, True)), finger_q2=np.radians([0.0, 0.1, 0.0]))
-    for t in (0.3, 0.328, 0.356, 0.384):
-        assert run.step(observe(t, arm_v=FAST, **settled)) is None
-
-
-def test_a_hook_that_loses_the_handle_for_three_ticks_fails_without_closing():
-    run = Run("retract", setup=make_setup("hook"), params={"direction": "up"}).start(
-        observe(0.0, **_contacts((False, False, False), (False, True, True))))
-    lost = _contacts((False, False, False), (False, True, False))
+    lost = _contacts((True, False, True))
     assert run.step(observe(0.3, arm_v=FAST, **lost)) is None
     assert run.step(observe(0.328, arm_v=FAST, **lost)) is None
     outcome = run.step(observe(0.356, arm_v=FAST, **lost))

@@ -155,11 +155,6 @@ class PrimitiveSettings:
     slip_ticks: int = 3
     # ... or, in the lateral pinch, the palm DOF closing this much further.
     slip_palm_closing_rad: float = 1.0 * DEG
-    # A squeezing finger's lost contact counts only once it has closed (q1 + q2) this much
-    # further than at the lift's start (Choice: 1°, as the pinch's palm DOF; a finger whose
-    # object leaves it under the squeeze's tendon torque closes that far within a tick or
-    # two, while the grip settling in the lift moves it by a few hundredths of a degree).
-    slip_finger_closing_rad: float = 1.0 * DEG
 
 
 @dataclass(frozen=True)

@@ -17,53 +17,36 @@ class SlipWatch:
 
     # The palm DOF closing further (the lateral pinch, whose side faces carry no array).
     palm_closing: bool = False
-    # A finger that loses its sensed contact has lost the object only if it also closed
-    # further: a squeezing finger whose object leaves it closes on (its tendon torque
-    # pulls it), while one that stays where it was is still stopped by the object, at a
-    # place its arrays do not reach (the grip settling in the lift moves contacts off an
-    # array's edge). The passive hooks do not close, so for them lost contact is enough.
-    finger_closing: bool = False
 
 
-SLIP_WATCH_BY_GRIP = {"envelop": SlipWatch(finger_closing=True), "fingertip": SlipWatch(finger_closing=True),
-                      "hook": SlipWatch(), "lateral_pinch": SlipWatch(palm_closing=True)}
+SLIP_WATCH_BY_GRIP = {"envelop": SlipWatch(), "fingertip": SlipWatch(), "hook": SlipWatch(),
+                      "lateral_pinch": SlipWatch(palm_closing=True)}
 
 
 @dataclass
 class GripReading:
-    """What slip detection compares against: which fingers sense contact and how far each
-    has closed (q1 + q2, rad), and the palm DOF (rad)."""
+    """What slip detection compares against: fingers sensing contact, and the palm DOF."""
 
-    touching: tuple
-    closed_rad: tuple
+    contacts: int
     palm_angle: float
     lost_ticks: int = 0  # ticks running with contacts lost
 
-    @property
-    def contacts(self) -> int:
-        return sum(self.touching)
-
     @staticmethod
     def of(obs) -> "GripReading":
-        return GripReading(tuple(bool(t) for t in obs.finger_contacts.any(axis=1)),
-                           tuple(float(q) for q in obs.finger_q1 + obs.finger_q2), float(obs.palm_angle))
+        return GripReading(int(obs.finger_contacts.any(axis=1).sum()), float(obs.palm_angle))
 
 
 def slipped(setup, reading: GripReading, obs) -> str:
-    """A finger that had contact and lost it for ``slip_ticks`` ticks running (and, where
-    the grip watches it, closed further), or the palm DOF closing further, means the
-    object slipped ("" if it has not)."""
+    """A finger that had contact and lost it for ``slip_ticks`` ticks running, or (where
+    the grip watches it) the palm DOF closing further, means the object slipped ("" if
+    it has not)."""
     st = setup.settings
-    watch = SLIP_WATCH_BY_GRIP[setup.behaviour.grip]
-    touching = obs.finger_contacts.any(axis=1)
-    closed = obs.finger_q1 + obs.finger_q2
-    lost = sum(1 for i, had in enumerate(reading.touching)
-               if had and not touching[i]
-               and (not watch.finger_closing or closed[i] - reading.closed_rad[i] > st.slip_finger_closing_rad))
+    now = int(obs.finger_contacts.any(axis=1).sum())
+    lost = reading.contacts - now
     reading.lost_ticks = reading.lost_ticks + 1 if lost >= st.slip_contacts_lost else 0
     if reading.contacts > 0 and reading.lost_ticks >= st.slip_ticks:
-        return f"object slipped: {lost} finger(s) lost contact" + (" and closed on" if watch.finger_closing else "")
-    if watch.palm_closing:
+        return f"object slipped: {lost} finger(s) lost contact"
+    if SLIP_WATCH_BY_GRIP[setup.behaviour.grip].palm_closing:
         closed_by = obs.palm_angle - reading.palm_angle
         if closed_by > st.slip_palm_closing_rad:
             return f"object slipped: the pinch closed {math.degrees(closed_by):.1f}° further"
