@@ -6,34 +6,69 @@ live page and the static HTML work offline.
 
 from __future__ import annotations
 
+import ipaddress
+import logging
+import sys
 from pathlib import Path
 
+from hand_drake.errors import InputError
 from hand_drake.io import atomic_write_text
 
+# Drake's own default (``MeshcatParams.host`` = "*") listens on every interface: anyone on
+# the network could open the page (and, on the bench, command the simulation).
+DEFAULT_MESHCAT_HOST = "localhost"
+_LOOPBACK_HOSTS = ("localhost", "127.0.0.1", "::1")
 
-def start_meshcat():
-    """Starts a Meshcat server (port chosen by Drake) and returns it; print ``web_url()``.
-    Drake's own INFO line about the server is held back: a live CLI prints the URL itself,
-    and a headless recording has no page to visit."""
-    import logging
 
-    from pydrake.geometry import Meshcat  # pydrake sets up the "drake" logger on import
+def is_loopback_host(host: str) -> bool:
+    """True when ``host`` serves this machine only (localhost, 127.0.0.0/8, ::1)."""
+    if host in _LOOPBACK_HOSTS:
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
 
+
+def start_meshcat(host: str = DEFAULT_MESHCAT_HOST):
+    """Starts a Meshcat server listening on ``host`` only (default: localhost; "*" or
+    "0.0.0.0" for every interface) on the first free port from 7000, and returns it; print
+    ``web_url()``. Drake's own INFO line about the server is held back: a live CLI prints
+    the URL itself, and a headless recording has no page to visit.
+
+    Raises:
+        InputError: Meshcat cannot listen on ``host`` (not an address of this machine).
+    """
+    from pydrake.geometry import Meshcat, MeshcatParams  # pydrake sets up the "drake" logger on import
+
+    params = MeshcatParams(host=host)
+    try:
+        if ipaddress.ip_address(host).version == 6:
+            params.web_url_pattern = "http://[{host}]:{port}"
+    except ValueError:
+        pass  # a host name, or "*"
     logger = logging.getLogger("drake")
     level = logger.level
     logger.setLevel(logging.WARNING)
     try:
-        return Meshcat()
+        return Meshcat(params)
+    except RuntimeError as e:
+        raise InputError(f"--host {host!r}: Meshcat cannot listen on this address ({e}); give an address of "
+                         "this machine, localhost (the default) or 0.0.0.0 for every interface") from None
     finally:
         logger.setLevel(level)
 
 
-def meshcat_for_cli(live: bool, recording: bool):
+def meshcat_for_cli(live: bool, recording: bool, *, host: str = DEFAULT_MESHCAT_HOST, command: str = "hand-drake"):
     """The CLIs' Meshcat: started when the run is shown live or recorded, else None; a live
-    one's URL is printed (``Meshcat: <url>``) before the simulation starts."""
+    one's URL is printed (``Meshcat: <url>``) before the simulation starts. A ``host`` that
+    is not loopback gets a one-line warning on stderr (``<command>: warning: ...``)."""
     if not (live or recording):
         return None
-    meshcat = start_meshcat()
+    meshcat = start_meshcat(host)
+    if not is_loopback_host(host):
+        print(f"{command}: warning: Meshcat serves on {host!r} (port {meshcat.port()}), not only on this machine: "
+              "anyone who can reach that address can open the viewer", file=sys.stderr, flush=True)
     if live:
         print(f"Meshcat: {meshcat.web_url()}", flush=True)
     return meshcat

@@ -54,6 +54,8 @@ CLI_CASES = [
     ("arm --joints-deg 0,0,0,0,0,400 --no-meshcat --report {out.json}", r"--joints-deg.*joint 6.*\[.*\]"),
     ("arm --duration nan --no-meshcat --report {out.json}", r"--duration must be a finite number, got 'nan'"),
     ("arm --no-meshcat --report {out.txt}", r"--report must end in \.json, got"),
+    ("arm --host 10.255.255.1 --report {out.json}",
+     r"--host '10\.255\.255\.1': Meshcat cannot listen on this address .*localhost \(the default\) or 0\.0\.0\.0"),
     ("hand --mode grip --no-meshcat --report {out.json}",
      r"mode must be one of pinch, cylindrical, spherical, tip, hook; got 'grip'"),
     ("hand --break-torque -1 --no-meshcat --report {out.json}", r"break torque must be in \[0, [0-9.]+\] N·m, got -1"),

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import sys
 
+from hand_drake.cli.viewer_args import add_host_argument
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.io import check_output_path, write_json_report
 
@@ -35,6 +36,7 @@ def add_arguments(parser):
                         help="run on the full station of this scenario (shipped name or YAML file); "
                              "default: the bare arm on the floor")
     parser.add_argument("--no-meshcat", action="store_true", help="run headless (no live viewer)")
+    add_host_argument(parser)
     parser.add_argument("--record", metavar="PATH.html", help="write a Meshcat recording (static HTML) here")
     parser.add_argument("--report", metavar="PATH.json", help="write final joint errors and timing here")
     parser.add_argument("--linger", type=str, metavar="S",
@@ -84,7 +86,7 @@ def run(args) -> int:
     from hand_drake.visualization import meshcat_for_cli, write_static_html
 
     live = not args.no_meshcat
-    meshcat = meshcat_for_cli(live, record is not None)
+    meshcat = meshcat_for_cli(live, record is not None, host=args.host, command="hand-drake arm")
     if scenario is None:
         result, arm = run_arm_move(q_target, duration_s=duration, meshcat=meshcat, record=meshcat is not None,
                                    realtime_rate=1.0 if live else 0.0)

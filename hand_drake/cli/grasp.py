@@ -6,6 +6,7 @@ reason is printed and reported); 2 on bad input (one line on stderr, nothing wri
 
 from __future__ import annotations
 
+from hand_drake.cli.viewer_args import add_host_argument
 from hand_drake.episode.summary import summary_text
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.io import check_output_path, write_json_report
@@ -28,6 +29,7 @@ def add_arguments(parser):
     parser.add_argument("--force-overweight", action="store_true",
                         help="allow an object heavier than the payload left by the hand (0.5 kg)")
     parser.add_argument("--no-meshcat", action="store_true", help="run headless")
+    add_host_argument(parser)
     parser.add_argument("--record", metavar="PATH.html", help="write a Meshcat recording (static HTML)")
     parser.add_argument("--report", metavar="PATH.json", help="write the JSON report")
     parser.add_argument("--plot", metavar="PATH.png", help="plot joint angles, torques, forces")
@@ -96,7 +98,7 @@ def run(args) -> int:
     from hand_drake.episode.runner import run_episode
     from hand_drake.visualization import meshcat_for_cli, write_static_html
 
-    meshcat = meshcat_for_cli(not args.no_meshcat, record is not None)
+    meshcat = meshcat_for_cli(not args.no_meshcat, record is not None, host=args.host, command="hand-drake grasp")
     if meshcat is not None:
         meshcat.SetCameraPose([1.15, -0.75, 0.8], [0.55, 0.0, 0.33])
     result = run_episode(scenario, meshcat=meshcat, record=record is not None or not args.no_meshcat,

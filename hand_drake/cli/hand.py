@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 
+from hand_drake.cli.viewer_args import add_host_argument
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.io import check_output_path, write_json_report
 
@@ -36,6 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser):
     parser.add_argument("--scenario", metavar="NAME|FILE",
                         help="run on the full station of this scenario (shipped name or YAML file)")
     parser.add_argument("--no-meshcat", action="store_true", help="run headless (no live viewer)")
+    add_host_argument(parser)
     parser.add_argument("--record", default=None, metavar="PATH.html", help="write the Meshcat recording here")
     parser.add_argument("--report", default=None, metavar="PATH.json", help="write the JSON report here")
 
@@ -52,7 +54,7 @@ def run(args) -> int:
 
     from hand_drake.visualization import meshcat_for_cli
 
-    meshcat = meshcat_for_cli(not args.no_meshcat, record is not None)
+    meshcat = meshcat_for_cli(not args.no_meshcat, record is not None, host=args.host, command="hand-drake hand")
     report = run_hand_demo(config, meshcat=meshcat, record_path=record,
                            realtime_rate=0.0 if args.no_meshcat else 1.0)
 
@@ -104,7 +106,7 @@ def _run_on_station(args) -> int:
     from hand_drake.episode.hand_close import run_hand_close_on_station
     from hand_drake.visualization import meshcat_for_cli
 
-    meshcat = meshcat_for_cli(not args.no_meshcat, record is not None)
+    meshcat = meshcat_for_cli(not args.no_meshcat, record is not None, host=args.host, command="hand-drake hand")
     report, episode = run_hand_close_on_station(scenario, meshcat=meshcat, record=meshcat is not None,
                                                 realtime_rate=0.0 if args.no_meshcat else 1.0)
     print(f"hand-drake hand on the station of scenario {scenario.name!r}: {report['mode']} mode on "
