@@ -15,5 +15,6 @@ G = 0.001
 DEG = math.pi / 180.0
 RAD = 1.0
 MS = 0.001
+KPA = 1000.0  # kilopascal, in Pa
 # Standard gravity, m/s² (Drake's MultibodyPlant default).
 GRAVITY_M_PER_S2 = 9.81

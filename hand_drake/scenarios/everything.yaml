@@ -1,4 +1,5 @@
-# Every optional part of the station turned on: the Meshcat viewer with contact forces,
+# Every optional part of the station turned on: the Meshcat viewer with contact forces and
+# what the hand senses (tactile pressures, inferred clutch states, the running primitive),
 # full logging, a supervisor at 14 ms (App. C: "the interrupt rate on the VAXstation will
 # be increased to 14 or 7 ms"), the object's position known only to 5 mm, and a program
 # that may try twelve approach angles.
@@ -6,6 +7,7 @@ name: everything
 visualization:
   meshcat: true
   show_contact_forces: true
+  show_hand_state: true
 logging:
   enabled: true
   period_s: 0.007

@@ -45,11 +45,15 @@ from hand_drake.params.puma560 import FLANGE_FRAME_NAME
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
 from hand_drake.puma.model import add_puma560
 from hand_drake.puma.named_poses import named_pose
-from hand_drake.sensors.imperfections import ForceTorqueNoise, TaxelImperfection
+from hand_drake.sensors.imperfections import (ForceTorqueNoise,
+                                              TaxelImperfection)
 from hand_drake.sensors.upenn_hand_sensors import add_upenn_hand_sensors
 from hand_drake.station.faults import apply_faults, apply_hand_faults
+from hand_drake.station.hand_state_display import (add_hand_state_display,
+                                                   label_pose_W)
 from hand_drake.station.hand_systems import add_hand_systems
-from hand_drake.station.parts import add_block, add_discrete_plant, add_floor, add_puma_controller
+from hand_drake.station.parts import (add_block, add_discrete_plant, add_floor,
+                                      add_puma_controller)
 from hand_drake.station.scenario import Scenario
 from hand_drake.visualization import add_meshcat_visualizer
 
@@ -82,6 +86,7 @@ class Station:
     visualizer: object = None
     faults: dict = field(default_factory=dict)  # systems injecting scenario.faults, by fault
     blocks: dict = field(default_factory=dict)  # the Fig. 27 sub-diagrams by role (block_names' keys)
+    hand_state_display: object = None  # HandStateDisplay, with scenario.visualization.show_hand_state
 
     def create_simulator(self):
         """A Simulator with the initial conditions of the scenario applied."""
@@ -190,6 +195,7 @@ def block_names(rates) -> dict:
 
 def build_station(scenario: Scenario, meshcat=None) -> Station:
     """Builds the station for ``scenario``; ``meshcat`` (a pydrake Meshcat) adds the viewer."""
+    from pydrake.geometry import MeshcatVisualizerParams
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
@@ -277,6 +283,14 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     c(supervisor.GetOutputPort("servo_mode"), hand_systems.inputs["servo_mode"])
     c(supervisor.GetOutputPort("servo_setpoint"), hand_systems.inputs["servo_setpoint"])
 
+    display = None
+    if meshcat is not None and scenario.visualization.show_hand_state:
+        # Wired before the faults, so that a dead array shows dead in the viewer too.
+        display = add_hand_state_display(
+            builder, meshcat, plant=plant, sensors=sensors, sensor_block=sensor_block, hand_model=hand,
+            hand_outputs=hs, supervisor=supervisor, program=program, sensor_period_s=scenario.rates.supervisor_period_s,
+            pose_period_s=MeshcatVisualizerParams().publish_period,
+            X_WL=label_pose_W(scenario.object.xy_m, scenario.table.top_center_xyz_m[2]))
     faults = apply_faults(builder, scenario, plant=plant, secondary_sensors=sensor_block, object_body=object_body,
                           hand_faults=hand_systems.spliced)
     _export(builder, plant, puma, controller, hand_systems, supervisor)
@@ -298,7 +312,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                    hand_systems=hand_systems, puma_controller=arm_controller, supervisor=supervisor_system,
                    sensors=sensors, object_body=object_body, object_spec=spec, X_WO_initial=X_WO, mode=mode,
                    break_torque_Nm=break_torque, q_arm_initial=q_arm_initial, loggers=loggers, meshcat=meshcat,
-                   visualizer=visualizer, faults=faults, blocks=blocks)
+                   visualizer=visualizer, faults=faults, blocks=blocks, hand_state_display=display)
 
 
 def _default_break_torque(spec) -> float:

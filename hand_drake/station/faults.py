@@ -11,7 +11,7 @@ on the plant's input (:func:`apply_faults`):
 
 * ``tactile_dead``: the palm's tactile array (the one *reach* stops on, ch. 5) reads
   nothing: its ``contact_detected``, ``normal_force`` and ``center_of_pressure`` reach the
-  supervisor as zeros.
+  supervisor as zeros (and its ``pressure_image`` the viewer's hand-state display).
 * ``encoder_noise_counts``: the hand's motor encoders miscount: every reading the servo
   and the supervisor get carries seeded Gaussian noise of that standard deviation,
   rounded to whole counts (4000 per revolution, App. C) (:class:`EncoderNoise`).
@@ -170,7 +170,7 @@ def apply_faults(builder, scenario, *, plant, secondary_sensors, object_body, ha
     faults = scenario.faults
     added = {}
     if faults.tactile_dead:
-        for port_name in ("contact_detected", "normal_force", "center_of_pressure"):
+        for port_name in ("contact_detected", "normal_force", "center_of_pressure", "pressure_image"):
             port = secondary_sensors.GetOutputPort(f"{PALM_ARRAY}.{port_name}")
             zero = builder.AddNamedSystem(f"fault_dead_{PALM_ARRAY}_{port_name}",
                                           ConstantVectorSource(np.zeros(port.size())))

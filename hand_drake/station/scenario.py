@@ -28,7 +28,8 @@ from typing import Literal, Optional
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.grasp.program import GraspProgram, Step, figure_20_program
-from hand_drake.objects.catalogue import default_object_name, get_object_spec, object_names
+from hand_drake.objects.catalogue import (default_object_name, get_object_spec,
+                                          object_names)
 from hand_drake.params.rates import Rates
 from hand_drake.params.sensors import SensorParams
 from hand_drake.params.upenn_hand import MOTORS, grasp_mode_palm_angle
@@ -36,7 +37,9 @@ from hand_drake.puma.named_poses import NAMED_POSES
 from hand_drake.station.campaign_ranges import CampaignConfig
 from hand_drake.station.rates import validate_periods
 from hand_drake.station.typed_yaml import from_data, load_yaml_file, to_data
-from hand_drake.station.user_objects import UserObjectConfig, resolve_mesh_paths, user_object_spec
+from hand_drake.station.user_objects import (UserObjectConfig,
+                                             resolve_mesh_paths,
+                                             user_object_spec)
 
 SCENARIOS_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 _RATES = Rates()
@@ -151,6 +154,10 @@ class ArmConfig:
 class VisualizationConfig:
     meshcat: bool = False
     show_contact_forces: bool = True
+    # Draw what the hand senses in Meshcat (hand_drake/station/hand_state_display.py): the
+    # taxel pressures on the pads, the inferred clutch states, the running primitive. Only
+    # with a Meshcat; publish-only, so it changes no simulation or report.
+    show_hand_state: bool = False
 
 
 @dataclass(frozen=True)
