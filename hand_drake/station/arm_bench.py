@@ -31,8 +31,7 @@ from hand_drake.params.rates import Rates
 from hand_drake.puma.joint_targets import validate_joint_target
 from hand_drake.puma.model import add_puma560
 from hand_drake.puma.named_poses import named_pose
-from hand_drake.station.parts import (add_discrete_plant, add_floor,
-                                      add_puma_controller)
+from hand_drake.station.parts import add_discrete_plant, add_floor, add_puma_controller
 from hand_drake.visualization import add_meshcat_visualizer
 
 # Settling: every joint within this of the target from then on (rad).

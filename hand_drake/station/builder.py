@@ -45,15 +45,12 @@ from hand_drake.params.puma560 import FLANGE_FRAME_NAME
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
 from hand_drake.puma.model import add_puma560
 from hand_drake.puma.named_poses import named_pose
-from hand_drake.sensors.imperfections import (ForceTorqueNoise,
-                                              TaxelImperfection)
+from hand_drake.sensors.imperfections import ForceTorqueNoise, TaxelImperfection
 from hand_drake.sensors.upenn_hand_sensors import add_upenn_hand_sensors
 from hand_drake.station.faults import apply_faults, apply_hand_faults
-from hand_drake.station.hand_state_display import (add_hand_state_display,
-                                                   label_pose_W)
+from hand_drake.station.hand_state_display import add_hand_state_display, label_pose_W
 from hand_drake.station.hand_systems import add_hand_systems
-from hand_drake.station.parts import (add_block, add_discrete_plant, add_floor,
-                                      add_puma_controller)
+from hand_drake.station.parts import add_block, add_discrete_plant, add_floor, add_puma_controller
 from hand_drake.station.scenario import Scenario
 from hand_drake.visualization import add_meshcat_visualizer
 

@@ -15,9 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hand_drake.hand.hand_model import (PALM_JOINTS, add_upenn_hand,
-                                        finger_joint_names,
-                                        set_default_grasp_mode)
+from hand_drake.hand.hand_model import PALM_JOINTS, add_upenn_hand, finger_joint_names, set_default_grasp_mode
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.rates import Rates
@@ -71,8 +69,7 @@ class HandBench:
             extra_systems(builder, self)
         self.visualizer = None
         if meshcat is not None:
-            from pydrake.multibody.meshcat import (ContactVisualizer,
-                                                   ContactVisualizerParams)
+            from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
 
             self.visualizer = add_meshcat_visualizer(builder, self.scene_graph, meshcat)
             # Hand contact forces are tens of newtons on an 11.5 cm finger: 1 cm per 10 N.
@@ -88,12 +85,10 @@ class HandBench:
         self.hold()
 
     def _add_peg(self, peg: Peg):
-        from pydrake.geometry import (AddContactMaterial, Cylinder,
-                                      ProximityProperties)
+        from pydrake.geometry import AddContactMaterial, Cylinder, ProximityProperties
         from pydrake.math import RigidTransform, RotationMatrix
         from pydrake.multibody.plant import CoulombFriction
-        from pydrake.multibody.tree import (FixedOffsetFrame, PrismaticJoint,
-                                            SpatialInertia, UnitInertia)
+        from pydrake.multibody.tree import FixedOffsetFrame, PrismaticJoint, SpatialInertia, UnitInertia
 
         plant = self.plant
         instance = plant.AddModelInstance("peg")

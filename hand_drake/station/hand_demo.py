@@ -20,13 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from hand_drake.errors import InputError, require_finite_in_range
-from hand_drake.hand.breakaway_clutch import (CLUTCH_STATE_NAMES, SLIPPING,
-                                              check_break_torque,
-                                              max_break_torque_Nm)
+from hand_drake.hand.breakaway_clutch import CLUTCH_STATE_NAMES, SLIPPING, check_break_torque, max_break_torque_Nm
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
 from hand_drake.params.rates import Rates
-from hand_drake.params.upenn_hand import (FINGERS, UPennHandParams,
-                                          grasp_mode_palm_angle)
+from hand_drake.params.upenn_hand import FINGERS, UPennHandParams, grasp_mode_palm_angle
 from hand_drake.station.hand_bench import HandBench, Peg
 from hand_drake.units import CM, MS
 from hand_drake.visualization import write_static_html

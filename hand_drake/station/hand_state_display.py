@@ -48,9 +48,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from hand_drake.params.upenn_hand import FINGERS
-from hand_drake.station.tactile_colour_scale import (CLUTCH_RGB, LEVEL_RGB,
-                                                     clutch_state, linear_rgb,
-                                                     pressure_levels)
+from hand_drake.station.tactile_colour_scale import CLUTCH_RGB, LEVEL_RGB, clutch_state, linear_rgb, pressure_levels
 from hand_drake.station.text_label import write_label_mesh
 from hand_drake.units import MM
 

@@ -57,11 +57,9 @@ import numpy as np
 
 from hand_drake.control.hand_servo import HandServo
 from hand_drake.hand.breakaway_clutch import BreakawayFingerDrive
-from hand_drake.hand.hand_model import (PALM_JOINTS, UPennHandModel,
-                                        finger_joint_names)
+from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
 from hand_drake.hand.palm_drive import PalmDrive
-from hand_drake.hand.primary_sensors import (JointPotentiometers,
-                                             MotorEncoders, TendonTension)
+from hand_drake.hand.primary_sensors import JointPotentiometers, MotorEncoders, TendonTension
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.upenn_hand import FINGERS, MOTORS
 
@@ -146,9 +144,7 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     (:attr:`HandSystems.spliced`).
     """
     from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import (ConstantVectorSource,
-                                            Demultiplexer, MatrixGain,
-                                            Multiplexer)
+    from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
 
     p = model.params
     period = plant.time_step() if drive_period_s is None else drive_period_s

@@ -28,8 +28,7 @@ from typing import Literal, Optional
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.grasp.program import GraspProgram, Step, figure_20_program
-from hand_drake.objects.catalogue import (default_object_name, get_object_spec,
-                                          object_names)
+from hand_drake.objects.catalogue import default_object_name, get_object_spec, object_names
 from hand_drake.params.rates import Rates
 from hand_drake.params.sensors import SensorParams
 from hand_drake.params.upenn_hand import MOTORS, grasp_mode_palm_angle
@@ -37,9 +36,7 @@ from hand_drake.puma.named_poses import NAMED_POSES
 from hand_drake.station.campaign_ranges import CampaignConfig
 from hand_drake.station.rates import validate_periods
 from hand_drake.station.typed_yaml import from_data, load_yaml_file, to_data
-from hand_drake.station.user_objects import (UserObjectConfig,
-                                             resolve_mesh_paths,
-                                             user_object_spec)
+from hand_drake.station.user_objects import UserObjectConfig, resolve_mesh_paths, user_object_spec
 
 SCENARIOS_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 _RATES = Rates()

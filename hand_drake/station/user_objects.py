@@ -32,8 +32,7 @@ import numpy as np
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.hand.breakaway_clutch import check_break_torque
-from hand_drake.objects.geometry import (polygon_area, polygon_centroid,
-                                         polygon_is_simple)
+from hand_drake.objects.geometry import polygon_area, polygon_centroid, polygon_is_simple
 from hand_drake.objects.mesh import mesh_properties
 from hand_drake.objects.spec import ObjectSpec, Part, Stand
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
