@@ -184,6 +184,8 @@ SCENARIO_CASES = [
     ({"hand": {"break_torque_calibration_error": -0.005}},
      r"hand\.break_torque_calibration_error must be in \[0, 0\.1\], got -0\.005"),
     ({"seed": 2**64}, r"seed must be an integer in \[0, 2\^63\)"),
+    ({"visualization": {"show_hand_state": "yes"}},
+     r"scenario\.visualization\.show_hand_state must be true or false, got 'yes'"),
     # Every field of the sensors section (hand_drake/params/sensors.py).
     ({"sensors": {"ideal": "yes"}}, r"scenario\.sensors\.ideal must be true or false, got 'yes'"),
     ({"sensors": {"colour": 1}}, r"scenario\.sensors\.colour is not a known field; allowed: .*taxel_saturation_Pa"),

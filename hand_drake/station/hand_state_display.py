@@ -107,6 +107,10 @@ class HandStateDisplay(LeafSystem):
     def clutch_path(finger: str) -> str:
         return f"{PREFIX}/clutch/{finger}"
 
+    def label_paths(self) -> dict:
+        """The status labels made so far: {text: scene path}."""
+        return dict(self._labels)
+
     # --- events --------------------------------------------------------------------
     def _initialize(self, context):
         m = self._meshcat
