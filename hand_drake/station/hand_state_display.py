@@ -139,19 +139,17 @@ class HandStateDisplay(LeafSystem):
         poses = self._body_poses.Eval(context)
         animation = self._meshcat.get_mutable_recording()
         frame = animation.frame(context.get_time())
-        # Transforms go live only to an open page (a page that connects later gets the next
-        # ones a publish period on); colours always, since they are sent only on change.
-        live = self._meshcat.GetNumActiveConnections() > 0
         for name, sensor in self._arrays.items():
             X_WK = poses[sensor.attachment.body_index] @ sensor.attachment.X_BK
-            self._set_transform(animation, frame, self.array_path(name), X_WK, live)
+            self._set_transform(animation, frame, self.array_path(name), X_WK)
         for finger, sensor in zip(FINGERS, self._link1_arrays):
             X_WS = poses[sensor.attachment.body_index] @ sensor.attachment.X_BK @ self._X_KS
-            self._set_transform(animation, frame, self.clutch_path(finger), X_WS, live)
+            self._set_transform(animation, frame, self.clutch_path(finger), X_WS)
 
-    def _set_transform(self, animation, frame, path, X_WP, live: bool):
-        if live:
-            self._meshcat.SetTransform(path, X_WP)
+    def _set_transform(self, animation, frame, path, X_WP):
+        # Always live, also with no page open: a page that opens later (after the run) must
+        # find the arrays where the links are.
+        self._meshcat.SetTransform(path, X_WP)
         animation.SetTransform(frame, path, X_WP)
 
     def _publish_sensing(self, context):
