@@ -89,3 +89,15 @@ def test_no_display_unless_the_scenario_asks_and_there_is_a_meshcat():
     assert load_scenario("everything").visualization.show_hand_state is True
     asked = replace(Scenario(), visualization=VisualizationConfig(show_hand_state=True))
     assert build_station(asked, meshcat=None).hand_state_display is None
+
+
+def test_a_dead_palm_array_shows_dead_in_the_viewer():
+    from hand_drake.station.builder import build_station
+    from hand_drake.station.scenario import scenario_from_data
+    from hand_drake.visualization import start_meshcat
+
+    scenario = scenario_from_data({"visualization": {"show_hand_state": True}, "faults": {"tactile_dead": True}})
+    station = build_station(scenario, meshcat=start_meshcat())
+    zero = station.faults["tactile_dead.pressure_image"]  # feeds the display, not the live array
+    context = zero.CreateDefaultContext()
+    assert zero.get_output_port().Eval(context).shape == (630,) and not zero.get_output_port().Eval(context).any()

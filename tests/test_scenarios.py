@@ -18,7 +18,8 @@ def test_shipped_scenarios_load(name):
 
 def test_everything_turns_things_on():
     s = load_scenario("everything")
-    assert s.visualization.meshcat and s.logging.enabled and s.rates.supervisor_period_s == pytest.approx(0.014)
+    assert s.visualization.meshcat and s.visualization.show_hand_state and s.logging.enabled
+    assert s.rates.supervisor_period_s == pytest.approx(0.014)
 
 
 def test_no_model_or_scenario_names_drake_models():

@@ -172,6 +172,8 @@ def apply_faults(builder, scenario, *, plant, secondary_sensors, object_body, ha
     if faults.tactile_dead:
         for port_name in ("contact_detected", "normal_force", "center_of_pressure", "pressure_image"):
             port = secondary_sensors.GetOutputPort(f"{PALM_ARRAY}.{port_name}")
+            if port_name == "pressure_image" and not _destinations(builder, port):
+                continue  # only the viewer's hand-state display reads the image
             zero = builder.AddNamedSystem(f"fault_dead_{PALM_ARRAY}_{port_name}",
                                           ConstantVectorSource(np.zeros(port.size())))
             _reroute(builder, port, zero.get_output_port())
