@@ -12,10 +12,10 @@ cannot change a simulation). In Meshcat's scene tree:
 * ``/hand_drake/clutch/<finger>``: a stripe on the back of each finger's link 1 coloured by
   the clutch state the servo *infers* (``clutch_state_inferred``: engaged green, slipping
   orange, rewinding blue), never the drive model's own state.
-* ``/hand_drake/status/<k>``: the label "attempt N · angle° · primitive" (then "grasp held"
-  or "grasp failed"), from the supervisor's ``status`` and the program's step names; one
-  textured quad per distinct text (:mod:`hand_drake.station.text_label`), the current one
-  visible.
+* ``/hand_drake/status/<k>``: the label "attempt N · angle° · primitive", then "program done:
+  success" or "program done: failure" (the supervisor's verdict), from the supervisor's
+  ``status`` and the program's step names; one textured quad per distinct text
+  (:mod:`hand_drake.station.text_label`), the current one visible.
 
 The array frames and the stripes follow their links at the visualizer's publish period (so
 they move with the drawn links frame by frame); colours, stripes and labels change at the
@@ -185,7 +185,7 @@ class HandStateDisplay(LeafSystem):
     def status_text(self, status) -> str:
         """The label for a supervisor ``status`` vector (5: step, attempt, angle, finished, success)."""
         if status[3] > 0.5:
-            return "grasp held" if status[4] > 0.5 else "grasp failed"
+            return "program done: success" if status[4] > 0.5 else "program done: failure"
         step = self._program.steps[int(round(status[0]))]
         return f"attempt {int(round(status[1]))} · {status[2]:+.0f}° · {step.primitive}"
 
