@@ -88,6 +88,9 @@ CLI_CASES = [
     ("grasp --scenario {rates.yaml} --no-meshcat", r"supervisor_period_s \(10 ms\) must be an integer multiple"),
     ("grasp --scenario {steps.yaml} --no-meshcat", r"program\.steps\[0\]\.primitive must be one of .*reach.*; got 'jump'"),
     ("grasp --scenario {pose.yaml} --no-meshcat", r"arm\.initial_pose must be one of qz, qr, qs, qn; got 'qx'"),
+    ("bench --mode grip", r"mode must be one of pinch, cylindrical, spherical, tip, hook; got 'grip'"),
+    ("bench --realtime-rate -1", r"--realtime-rate must be in \[0, 100\], got -1"),
+    ("bench --object anvil", r"object must be one of box, cylinder, .*, egg; got 'anvil'"),
     ("planar --shape blob --json", r"shape must be one of .*; got 'blob'"),
     ("planar --polygon {missing.json}", r"polygon file '.*missing\.json' does not exist"),
     ("planar --polygon {polygon.txt}", r"polygon file must end in \.json or \.csv"),
@@ -145,7 +148,7 @@ def inputs(tmp_path):
 
 def test_the_catalogue_is_at_least_thirty_inputs_across_every_subcommand():
     subcommands = {case.split()[0] for case, _ in CLI_CASES}
-    assert subcommands == {"arm", "hand", "grasp", "planar", "closure", "campaign", "diagrams", "objects"}
+    assert subcommands == {"arm", "hand", "grasp", "bench", "planar", "closure", "campaign", "diagrams", "objects"}
     assert len(CLI_CASES) + len(SCENARIO_CASES) + len(API_CASES) >= 30
 
 

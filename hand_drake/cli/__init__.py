@@ -19,6 +19,7 @@ SUBCOMMANDS = {
     "arm": "move the PUMA 560 between named poses or to a joint vector",
     "hand": "close the UPenn Hand on an object (breakaway demo)",
     "grasp": "run a coordinated PUMA + UPenn Hand grasp (Fig. 20 program)",
+    "bench": "the station live in Meshcat: issue its primitives one at a time from buttons",
     "planar": "chapter-5 planar grasp analysis of a polygon",
     "closure": "form/force closure test of planar contacts",
     "campaign": "run many grasp trials (locally or on Dask)",

@@ -35,6 +35,7 @@ class Observation:
     (centre of pressure, m, in the array frame K); link 2's reading is the fingertip's
     flat and curved arrays together. ``fingertip_force_S`` (3×3, N, in each S).
     ``panic``: the panic line's cause code (0 = none).
+    ``operator_request``: the bench operator's last request (None in a program run).
     """
 
     time_s: float = 0.0
@@ -73,6 +74,9 @@ class Observation:
     contacts_H: list = field(default_factory=list)
     link_contacts_H: list = field(default_factory=lambda: [[[], []] for _ in range(3)])
     panic: int = 0
+    # The operator's last request (primitives/await_operator.OperatorRequest) on the bench;
+    # None in a program run.
+    operator_request: object = None
 
     @property
     def finger_contacts(self) -> np.ndarray:

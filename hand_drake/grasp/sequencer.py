@@ -75,6 +75,11 @@ class SequencerState:
     arm_command: object = None  # ArmCommand
     hand_command: HandCommand = field(default_factory=HandCommand)
     current_primitive: str = ""  # "" before the first tick and once finished
+    # The operator's bench (primitives/await_operator.py): the last request taken, what
+    # became of it, and the parameters it gives the step it runs (over the step's own).
+    operator_serial: int = 0
+    operator_message: str = ""
+    step_params: dict = field(default_factory=dict)
 
     def set_arm(self, command) -> None:
         self.arm_command = command
@@ -109,17 +114,20 @@ class Sequencer:
         for _ in range(MAX_STEPS_PER_TICK):
             step = self.program.steps[state.pc]
             primitive = self._primitives[step.primitive]
+            params = {**step.params, **state.step_params} if state.step_params else step.params
             if state.memory is None:
                 state.current_primitive = step.primitive
                 state.t_start = obs.time_s
-                state.memory = primitive.start(state, self.setup, step.params, obs)
-            outcome = primitive.step(state, self.setup, step.params, state.memory, obs)
+                state.memory = primitive.start(state, self.setup, params, obs)
+            outcome = primitive.step(state, self.setup, params, state.memory, obs)
             if outcome is None:
                 return
             state.records.append(PrimitiveRecord(
                 step.primitive, state.t_start, obs.time_s, "success" if outcome.success else "failure",
-                outcome.detail, state.attempt, state.approach_angle_deg, dict(step.params)))
+                outcome.detail, state.attempt, state.approach_angle_deg, dict(params)))
             state.memory = None
+            if step.primitive != "await_operator":
+                state.step_params = {}  # the operator's parameters were for this step only
             if outcome.ends_program:
                 self._finish(state, obs, outcome.success, outcome.detail)
                 return

@@ -22,7 +22,9 @@ Input ports:
   the last reset), ``hand_panic_cause`` (1);
   per tactile array ``<array>.contact_detected`` (1), ``<array>.normal_force`` (1, N),
   ``<array>.center_of_pressure`` (3, m in K); per fingertip sensor ``<sensor>.force``
-  (3, N in S); ``body_poses`` (abstract, the plant's) for the hand's kinematics.
+  (3, N in S); ``body_poses`` (abstract, the plant's) for the hand's kinematics; with
+  ``operator`` (the bench) ``operator_request`` (abstract OperatorRequest: the operator's
+  last click, for the ``await_operator`` step).
 Output ports (from state):
   ``arm_command`` (abstract ArmCommand), ``servo_mode`` (4), ``servo_setpoint`` (4),
   ``status`` (5: step index, attempt, approach angle deg, finished 0/1, success 0/1).
@@ -41,6 +43,7 @@ from pydrake.systems.framework import LeafSystem
 from hand_drake.control.arm_command import ArmCommand
 from hand_drake.grasp.approach import X_EH as default_X_EH
 from hand_drake.grasp.observation import Observation
+from hand_drake.grasp.primitives.await_operator import OperatorRequest
 from hand_drake.grasp.sequencer import Sequencer, SequencerState
 from hand_drake.hand.clutch_state_machine import SLIPPING
 from hand_drake.params.rates import Rates
@@ -62,7 +65,7 @@ class _LinkGeometry:
 
 class Supervisor(LeafSystem):
     def __init__(self, sequencer: Sequencer, plant, hand_model, sensors: dict, *,
-                 period_s: float = Rates().supervisor_period_s, X_EH=None):
+                 period_s: float = Rates().supervisor_period_s, X_EH=None, operator: bool = False):
         super().__init__()
         self.sequencer = sequencer
         self.period_s = float(period_s)
@@ -90,6 +93,8 @@ class Supervisor(LeafSystem):
         for name in self._ft_names:
             self._in[f"{name}.force"] = vec(f"{name}.force", 3)
         self._body_poses = self.DeclareAbstractInputPort("body_poses", plant.get_body_poses_output_port().Allocate())
+        self._operator = (self.DeclareAbstractInputPort("operator_request", AbstractValue.Make(OperatorRequest()))
+                          if operator else None)
 
         initial = sequencer.initial_state(ArmCommand.stop())
         self._seq_index = self.DeclareAbstractState(AbstractValue.Make(initial))
@@ -161,6 +166,8 @@ class Supervisor(LeafSystem):
             clutch_slipping=v(context, "hand_clutch_state_inferred") == SLIPPING,
             break_torque=v(context, "hand_break_torque_predicted").copy(),
             panic=int(max(v(context, "arm_panic_cause")[0], v(context, "hand_panic_cause")[0])))
+        if self._operator is not None:
+            obs.operator_request = self._operator.Eval(context)
         poses = self._body_poses.Eval(context)
         X_WH = poses[int(self._palm_body_index)].GetAsMatrix4() @ self._X_BH_palm
         X_HW = np.linalg.inv(X_WH)

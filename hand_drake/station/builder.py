@@ -34,6 +34,7 @@ import numpy as np
 from hand_drake.control.puma_controller_params import PumaControllerParams
 from hand_drake.grasp.approach import X_EH
 from hand_drake.grasp.object_estimate import ObjectEstimate
+from hand_drake.grasp.operator import operator_program
 from hand_drake.grasp.sequencer import Sequencer
 from hand_drake.grasp.setup import GraspSetup
 from hand_drake.grasp.supervisor import Supervisor
@@ -190,8 +191,11 @@ def block_names(rates) -> dict:
     }
 
 
-def build_station(scenario: Scenario, meshcat=None) -> Station:
-    """Builds the station for ``scenario``; ``meshcat`` (a pydrake Meshcat) adds the viewer."""
+def build_station(scenario: Scenario, meshcat=None, *, operator: bool = False) -> Station:
+    """Builds the station for ``scenario``; ``meshcat`` (a pydrake Meshcat) adds the viewer.
+    ``operator`` (the bench): the supervisor runs the operator's program around the
+    scenario's (:mod:`hand_drake.grasp.operator`) and the station exports its
+    ``supervisor.operator_request`` input."""
     from pydrake.geometry import MeshcatVisualizerParams
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
@@ -243,6 +247,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
 
     # The supervisor and its program.
     program = scenario.program.grasp_program()
+    if operator:
+        program = operator_program(program)
     estimate = _object_estimate(scenario, spec, support_z)
     setup = GraspSetup(mode=mode, estimate=estimate, break_torque_Nm=break_torque,
                        approach_angle_deg=scenario.program.approach_angle_deg,
@@ -250,7 +256,7 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                        max_attempts=program.max_attempts, q_arm_reference=q_arm_initial,
                        palm_motor_per_joint=hand_params.palm_drive.gear_ratio, hand=hand_params)
     supervisor_system = Supervisor(Sequencer(program, setup), plant, hand, sensors,
-                                   period_s=scenario.rates.supervisor_period_s)
+                                   period_s=scenario.rates.supervisor_period_s, operator=operator)
     supervisor_system.set_name("supervisor")
     supervisor = add_block(builder, names["supervisor"], supervisor_system)  # its ports are the leaf's
     c = builder.Connect
@@ -291,6 +297,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     faults = apply_faults(builder, scenario, plant=plant, secondary_sensors=sensor_block, object_body=object_body,
                           hand_faults=hand_systems.spliced)
     _export(builder, plant, puma, controller, hand_systems, supervisor)
+    if operator:
+        builder.ExportInput(supervisor.GetInputPort("operator_request"), "supervisor.operator_request")
     blocks = {"hand": hand_systems.diagram, "puma_controller": controller, "supervisor": supervisor,
               "secondary_sensors": sensor_block}
     loggers = {}

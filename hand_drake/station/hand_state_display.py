@@ -187,7 +187,8 @@ class HandStateDisplay(LeafSystem):
         if status[3] > 0.5:
             return "program done: success" if status[4] > 0.5 else "program done: failure"
         step = self._program.steps[int(round(status[0]))]
-        return f"attempt {int(round(status[1]))} · {status[2]:+.0f}° · {step.primitive}"
+        doing = "ready for the operator" if step.primitive == "await_operator" else step.primitive
+        return f"attempt {int(round(status[1]))} · {status[2]:+.0f}° · {doing}"
 
     def _show_label(self, animation, frame, text):
         if text == self._label_shown:

@@ -22,12 +22,14 @@ arm can carry out for the whole grasp, or "object out of reach"), ``reset`` (ope
 App. B), ``preshape`` (the mode's pre-grasp finger shape), ``approach`` (joint move to the
 pre-grasp pose of the current approach angle), ``hold`` (keep the grasp for a while,
 watching for slip), ``next_approach`` (approach angle += step, Figs. 21–22), ``move_arm``
-(an RCCL-level joint move to a named pose or joint vector), ``goto`` and ``finish``.
+(an RCCL-level joint move to a named pose or joint vector), ``goto``, ``finish`` and
+``await_operator`` (the bench's operator issues the next primitive).
 
 :data:`PRIMITIVES` maps each name to its primitive (:class:`~.base.Primitive`).
 """
 
 from hand_drake.grasp.primitives.approach import Approach
+from hand_drake.grasp.primitives.await_operator import AwaitOperator
 from hand_drake.grasp.primitives.base import Outcome, Primitive
 from hand_drake.grasp.primitives.flex import Flex
 from hand_drake.grasp.primitives.hand import Preshape, Reset, Unflex
@@ -39,6 +41,6 @@ from hand_drake.grasp.primitives.retract import Hold, Retract
 from hand_drake.grasp.primitives.squeeze import Closure, Squeeze
 
 PRIMITIVES = {p.name: p() for p in (Plan, Reset, Preshape, Approach, Reach, Flex, Unflex, Closure, Squeeze, Retract, Hold,
-                                     NextApproach, MoveArm, Goto, Finish)}
+                                     NextApproach, MoveArm, Goto, Finish, AwaitOperator)}
 
 __all__ = ["PRIMITIVES", "Outcome", "Primitive"]

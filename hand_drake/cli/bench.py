@@ -1,0 +1,55 @@
+"""``hand-drake bench``: the station live in Meshcat, its primitives issued one at a time from
+buttons in the viewer (:mod:`hand_drake.episode.bench`), what the hand senses drawn on it.
+
+The URL is printed; the simulation advances in real time (``--realtime-rate``, 0 = as fast as
+it can) and the viewer keeps serving until Ctrl-C. Bad input is one line on stderr and exit
+status 2.
+"""
+
+from __future__ import annotations
+
+from hand_drake.cli.viewer_args import add_host_argument
+from hand_drake.errors import require_finite_in_range
+
+# The parser imports every subcommand's module: imports that load pydrake (or what
+# builds on it) wait inside the functions, so each subcommand starts only what it needs.
+
+
+def add_arguments(parser):
+    parser.add_argument("--scenario", default="defaults",
+                        help="shipped scenario name (defaults, everything) or a YAML file")
+    parser.add_argument("--object", help="object on the table: a catalogue object or one of the scenario's own")
+    parser.add_argument("--mode", help="grasp mode: pinch, cylindrical, spherical, tip, hook")
+    parser.add_argument("--realtime-rate", type=str, default="1", metavar="R",
+                        help="simulated seconds per wall second (default 1; 0: as fast as it can)")
+    add_host_argument(parser)
+
+
+def run(args) -> int:
+    from dataclasses import replace
+
+    from hand_drake.cli.grasp import _check_object
+    from hand_drake.station.scenario import load_scenario, with_overrides
+
+    rate = require_finite_in_range("--realtime-rate", args.realtime_rate, 0.0, 100.0)
+    scenario = load_scenario(args.scenario)
+    hand, obj = {}, {}
+    if args.mode is not None:
+        hand["mode"] = args.mode
+    if args.object is not None:
+        obj["name"] = args.object
+    scenario = with_overrides(scenario, **{k: v for k, v in (("hand", hand), ("object", obj)) if v})
+    _check_object(scenario)
+    scenario = replace(scenario, visualization=replace(scenario.visualization, show_hand_state=True))
+
+    from hand_drake.episode.bench import BenchSession
+    from hand_drake.station.builder import build_station
+    from hand_drake.visualization import meshcat_for_cli
+
+    meshcat = meshcat_for_cli(True, False, host=args.host, command="hand-drake bench")
+    meshcat.SetCameraPose([1.15, -0.75, 0.8], [0.55, 0.0, 0.33])
+    station = build_station(scenario, meshcat=meshcat, operator=True)
+    session = BenchSession(station, meshcat, realtime_rate=rate, out=lambda line: print(line, flush=True))
+    print("Bench ready: the buttons are in the viewer's controls panel; Ctrl-C to quit.", flush=True)
+    session.run()
+    return 0

@@ -1,0 +1,112 @@
+"""``hand-drake bench`` in a real headless Chromium (issue 14, items 4 and 6): clicking reset →
+flex (refused, with its reason) → approach → reach → flex in the page's controls panel
+moves the hand and wraps the can (the supervisor's flex outcome says so), through the same
+sequencer and supervisor as a grasp program; Ctrl-C ends the bench with status 0.
+
+``HAND_DRAKE_SCREENSHOT_DIR=diagrams`` also saves the page after flex as
+``diagrams/bench_flex.png`` (the README's picture)."""
+
+import os
+import queue
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from meshcat_browser import CHROMIUM, CHROMIUM_ARGS, chromium_available
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow,
+              pytest.mark.skipif(not chromium_available(), reason="Debian chromium is not installed (apt-get install chromium)")]
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class Bench:
+    """The ``hand-drake bench`` process and the lines it prints."""
+
+    def __init__(self):
+        self.process = subprocess.Popen([sys.executable, "-m", "hand_drake.cli", "bench"], cwd=ROOT, text=True,
+                                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        self.lines = queue.Queue()
+        self.seen = []
+        threading.Thread(target=self._read, daemon=True).start()
+        self.url = re.match(r"Meshcat: (\S+)", self.wait_for(r"^Meshcat: ")).group(1)
+        self.wait_for(r"^Bench ready")
+
+    def _read(self):
+        for line in self.process.stdout:
+            self.lines.put(line.rstrip("\n"))
+
+    def wait_for(self, pattern, timeout_s=600.0):
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            try:
+                line = self.lines.get(timeout=1.0)
+            except queue.Empty:
+                if self.process.poll() is not None:
+                    break
+                continue
+            self.seen.append(line)
+            if re.search(pattern, line):
+                return line
+        raise AssertionError(f"no line matching {pattern!r}; the bench printed: {self.seen}")
+
+
+def _click(page, name):
+    page.locator("li.cr.function").filter(has_text=re.compile(rf"^{re.escape(name)}$")).first.click()
+
+
+def _palm_position(page):
+    return page.evaluate("""() => { const node = viewer.scene_tree.find(['drake', 'illustration', 'upenn_hand']);
+        let palm = null; node.object.traverse(o => { if (!palm && o.name === 'hand_palm') palm = o; });
+        const e = palm.matrixWorld.elements; return [e[12], e[13], e[14]]; }""")
+
+
+def test_clicking_reset_approach_reach_flex_wraps_the_can():
+    from playwright.sync_api import sync_playwright
+
+    bench = Bench()
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+            page = browser.new_page(viewport={"width": 960, "height": 720})
+            page.goto(bench.url)
+            page.wait_for_function("() => typeof viewer !== 'undefined' && viewer.scene !== undefined", timeout=300000)
+            page.wait_for_selector("li.cr.function", state="attached", timeout=300000)
+            if page.get_by_text("Open Controls").count():
+                page.get_by_text("Open Controls").first.click()
+            page.wait_for_timeout(2000)
+            palm_before = _palm_position(page)
+
+            _click(page, "reset")
+            bench.wait_for(r"reset: success: τ_break = ")
+            _click(page, "flex")
+            bench.wait_for(r"refused: flex needs a reach to the object first \(last: reset\)")
+            assert page.evaluate("() => viewer.scene_tree.find(['hand_drake', 'bench', 'message']).object !== undefined")
+            _click(page, "approach")
+            bench.wait_for(r"approach: success: at the pre-grasp pose")
+            _click(page, "reach")
+            bench.wait_for(r"reach: success: palm contact")
+            _click(page, "flex")
+            bench.wait_for(r"flex: success: every flexing finger touches with both links")
+            page.wait_for_timeout(1500)
+            palm_after = _palm_position(page)
+            moved = sum((a - b) ** 2 for a, b in zip(palm_after, palm_before)) ** 0.5
+            assert moved > 0.1, (palm_before, palm_after)
+            shots = os.environ.get("HAND_DRAKE_SCREENSHOT_DIR")
+            if shots:
+                page.locator("canvas").first.screenshot(path=str(Path(shots) / "bench_flex.png"), timeout=300000)
+            browser.close()
+    finally:
+        bench.process.send_signal(signal.SIGINT)
+        try:
+            code = bench.process.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            bench.process.kill()
+            raise
+    assert code == 0
