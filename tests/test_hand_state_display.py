@@ -77,6 +77,7 @@ def test_the_label_names_attempt_angle_and_primitive(shown_station):
     flex = [i for i, s in enumerate(program.steps) if s.primitive == "flex"][0]
     assert display.status_text([flex, 2, -5.0, 0, 0]) == "attempt 2 · -5° · flex"
     assert display.status_text([0, 1, 0.0, 0, 0]) == "attempt 1 · +0° · plan"
+    assert display.status_text([0, 0, 0.0, 0, 0]) == "starting"
     assert display.status_text([flex, 1, 0.0, 1, 1]) == "program done: success"
     assert display.status_text([flex, 1, 0.0, 1, 0]) == "program done: failure"
 

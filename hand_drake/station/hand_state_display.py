@@ -186,6 +186,8 @@ class HandStateDisplay(LeafSystem):
         """The label for a supervisor ``status`` vector (5: step, attempt, angle, finished, success)."""
         if status[3] > 0.5:
             return "program done: success" if status[4] > 0.5 else "program done: failure"
+        if status[1] < 0.5:
+            return "starting"  # before the supervisor's first period
         step = self._program.steps[int(round(status[0]))]
         doing = "ready for the operator" if step.primitive == "await_operator" else step.primitive
         return f"attempt {int(round(status[1]))} · {status[2]:+.0f}° · {doing}"
@@ -213,10 +215,10 @@ class HandStateDisplay(LeafSystem):
 
 
 def label_pose_W(object_xy_m, table_top_z_m: float, camera_from_W=(1.15, -0.75)) -> RigidTransform:
-    """Where the status label stands: 25 cm beyond the object's spot (+y) and 30 cm above the
-    table top, turned about z to face a camera standing at ``camera_from_W`` (x, y in W, m;
-    the grasp CLI's default view)."""
-    p = np.array([object_xy_m[0], object_xy_m[1] + 0.25, table_top_z_m + 0.30])
+    """Where the status label stands: 15 cm beyond the object's spot (+x, away from the arm),
+    32 cm above the table top (clear of the arm in the grasp CLI's default view), turned
+    about z to face a camera standing at ``camera_from_W`` (x, y in W, m; that view's)."""
+    p = np.array([object_xy_m[0] + 0.15, object_xy_m[1] + 0.05, table_top_z_m + 0.32])
     towards_camera = np.array(camera_from_W) - p[:2]
     # The quad faces −y in its frame: turn −y onto the camera's horizontal direction.
     yaw = math.atan2(towards_camera[1], towards_camera[0]) + math.pi / 2
