@@ -58,7 +58,8 @@ class Bench:
 
 
 def _click(page, name):
-    page.locator("li.cr.function").filter(has_text=re.compile(rf"^{re.escape(name)}$")).first.click()
+    # A loaded host renders the page slowly (software GL): allow the click minutes, not 30 s.
+    page.locator("li.cr.function").filter(has_text=re.compile(rf"^{re.escape(name)}$")).first.click(timeout=300000)
 
 
 def _palm_position(page):

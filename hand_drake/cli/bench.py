@@ -47,7 +47,8 @@ def run(args) -> int:
     from hand_drake.visualization import meshcat_for_cli
 
     meshcat = meshcat_for_cli(True, False, host=args.host, command="hand-drake bench")
-    meshcat.SetCameraPose([1.15, -0.75, 0.8], [0.55, 0.0, 0.33])
+    # The grasp CLI's view moved 30 cm along +y, so the table and labels stay clear of the controls panel.
+    meshcat.SetCameraPose([1.15, -0.45, 0.8], [0.55, 0.3, 0.33])
     station = build_station(scenario, meshcat=meshcat, operator=True)
     session = BenchSession(station, meshcat, realtime_rate=rate, out=lambda line: print(line, flush=True))
     print("Bench ready: the buttons are in the viewer's controls panel; Ctrl-C to quit.", flush=True)
