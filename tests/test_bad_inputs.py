@@ -54,6 +54,8 @@ CLI_CASES = [
     ("arm --joints-deg 0,0,0,0,0,400 --no-meshcat --report {out.json}", r"--joints-deg.*joint 6.*\[.*\]"),
     ("arm --duration nan --no-meshcat --report {out.json}", r"--duration must be a finite number, got 'nan'"),
     ("arm --no-meshcat --report {out.txt}", r"--report must end in \.json, got"),
+    ("arm --host 10.255.255.1 --report {out.json}",
+     r"--host '10\.255\.255\.1': Meshcat cannot listen on this address .*localhost \(the default\) or 0\.0\.0\.0"),
     ("hand --mode grip --no-meshcat --report {out.json}",
      r"mode must be one of pinch, cylindrical, spherical, tip, hook; got 'grip'"),
     ("hand --break-torque -1 --no-meshcat --report {out.json}", r"break torque must be in \[0, [0-9.]+\] N·m, got -1"),
@@ -86,6 +88,9 @@ CLI_CASES = [
     ("grasp --scenario {rates.yaml} --no-meshcat", r"supervisor_period_s \(10 ms\) must be an integer multiple"),
     ("grasp --scenario {steps.yaml} --no-meshcat", r"program\.steps\[0\]\.primitive must be one of .*reach.*; got 'jump'"),
     ("grasp --scenario {pose.yaml} --no-meshcat", r"arm\.initial_pose must be one of qz, qr, qs, qn; got 'qx'"),
+    ("bench --mode grip", r"mode must be one of pinch, cylindrical, spherical, tip, hook; got 'grip'"),
+    ("bench --realtime-rate -1", r"--realtime-rate must be in \[0, 100\], got -1"),
+    ("bench --object anvil", r"object must be one of box, cylinder, .*, egg; got 'anvil'"),
     ("planar --shape blob --json", r"shape must be one of .*; got 'blob'"),
     ("planar --polygon {missing.json}", r"polygon file '.*missing\.json' does not exist"),
     ("planar --polygon {polygon.txt}", r"polygon file must end in \.json or \.csv"),
@@ -143,7 +148,7 @@ def inputs(tmp_path):
 
 def test_the_catalogue_is_at_least_thirty_inputs_across_every_subcommand():
     subcommands = {case.split()[0] for case, _ in CLI_CASES}
-    assert subcommands == {"arm", "hand", "grasp", "planar", "closure", "campaign", "diagrams", "objects"}
+    assert subcommands == {"arm", "hand", "grasp", "bench", "planar", "closure", "campaign", "diagrams", "objects"}
     assert len(CLI_CASES) + len(SCENARIO_CASES) + len(API_CASES) >= 30
 
 
@@ -182,6 +187,8 @@ SCENARIO_CASES = [
     ({"hand": {"break_torque_calibration_error": -0.005}},
      r"hand\.break_torque_calibration_error must be in \[0, 0\.1\], got -0\.005"),
     ({"seed": 2**64}, r"seed must be an integer in \[0, 2\^63\)"),
+    ({"visualization": {"show_hand_state": "yes"}},
+     r"scenario\.visualization\.show_hand_state must be true or false, got 'yes'"),
     # Every field of the sensors section (hand_drake/params/sensors.py).
     ({"sensors": {"ideal": "yes"}}, r"scenario\.sensors\.ideal must be true or false, got 'yes'"),
     ({"sensors": {"colour": 1}}, r"scenario\.sensors\.colour is not a known field; allowed: .*taxel_saturation_Pa"),

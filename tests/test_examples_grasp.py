@@ -68,7 +68,7 @@ def test_the_tip_example_runs_headless_and_prints_its_outcome():
 
 
 def test_mode_table_example_runs_each_modes_default_then_the_egg_and_the_hammer():
-    module = _load("12_mode_table")
+    module = _load("13_mode_table")
     rows = module.scenarios()
     assert [mode for mode, _ in rows] == ["cylindrical", "spherical", "tip", "hook", "pinch", "spherical", "spherical"]
     assert [s.object.name for _, s in rows] == [None] * 5 + ["egg", "hammer"]

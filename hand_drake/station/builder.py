@@ -42,6 +42,7 @@ import numpy as np
 from hand_drake.control.puma_controller_params import PumaControllerParams
 from hand_drake.grasp.approach import X_EH
 from hand_drake.grasp.object_estimate import ObjectEstimate
+from hand_drake.grasp.operator import operator_program
 from hand_drake.grasp.sequencer import Sequencer
 from hand_drake.grasp.setup import GraspSetup
 from hand_drake.grasp.supervisor import Supervisor
@@ -58,6 +59,7 @@ from hand_drake.sensors.upenn_hand_sensors import add_upenn_hand_sensors
 from hand_drake.station.clocks import StationClocks, station_clocks
 from hand_drake.station.command_links import connect_commands, latch_buffers
 from hand_drake.station.faults import apply_faults, apply_hand_faults
+from hand_drake.station.hand_state_display import add_hand_state_display, label_pose_W
 from hand_drake.station.hand_systems import add_hand_systems
 from hand_drake.station.parts import add_block, add_discrete_plant, add_floor, add_puma_controller
 from hand_drake.station.scenario import Scenario
@@ -94,6 +96,7 @@ class Station:
     blocks: dict = field(default_factory=dict)  # the Fig. 27 sub-diagrams by role (block_names' keys)
     clocks: StationClocks | None = None  # every machine's clock
     buffers: dict = field(default_factory=dict)  # free-running: the command buffers, by signal
+    hand_state_display: object = None  # HandStateDisplay, with scenario.visualization.show_hand_state
 
     def create_simulator(self):
         """A Simulator with the initial conditions of the scenario applied."""
@@ -201,8 +204,12 @@ def block_names(rates) -> dict:
     }
 
 
-def build_station(scenario: Scenario, meshcat=None) -> Station:
-    """Builds the station for ``scenario``; ``meshcat`` (a pydrake Meshcat) adds the viewer."""
+def build_station(scenario: Scenario, meshcat=None, *, operator: bool = False) -> Station:
+    """Builds the station for ``scenario``; ``meshcat`` (a pydrake Meshcat) adds the viewer.
+    ``operator`` (the bench): the supervisor runs the operator's program around the
+    scenario's (:mod:`hand_drake.grasp.operator`) and the station exports its
+    ``supervisor.operator_request`` input."""
+    from pydrake.geometry import MeshcatVisualizerParams
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
@@ -256,6 +263,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
 
     # The supervisor and its program.
     program = scenario.program.grasp_program()
+    if operator:
+        program = operator_program(program)
     estimate = _object_estimate(scenario, spec, support_z)
     setup = GraspSetup(mode=mode, estimate=estimate, break_torque_Nm=break_torque,
                        approach_angle_deg=scenario.program.approach_angle_deg,
@@ -263,7 +272,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                        max_attempts=program.max_attempts, q_arm_reference=q_arm_initial,
                        palm_motor_per_joint=hand_params.palm_drive.gear_ratio, hand=hand_params)
     supervisor_system = Supervisor(Sequencer(program, setup), plant, hand, sensors,
-                                   period_s=scenario.rates.supervisor_period_s, clock=clocks.supervisor)
+                                   period_s=scenario.rates.supervisor_period_s, clock=clocks.supervisor,
+                                   operator=operator)
     supervisor_system.set_name("supervisor")
     supervisor = add_block(builder, names["supervisor"], supervisor_system)  # its ports are the leaf's
     c = builder.Connect
@@ -291,9 +301,19 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
     c(plant.get_body_poses_output_port(), supervisor.GetInputPort("body_poses"))
     buffers = connect_commands(builder, supervisor, controller, hand_systems, clocks)
 
+    display = None
+    if meshcat is not None and scenario.visualization.show_hand_state:
+        # Wired before the faults, so that a dead array shows dead in the viewer too.
+        display = add_hand_state_display(
+            builder, meshcat, plant=plant, sensors=sensors, sensor_block=sensor_block, hand_model=hand,
+            hand_outputs=hs, supervisor=supervisor, program=program, sensor_period_s=scenario.rates.supervisor_period_s,
+            pose_period_s=MeshcatVisualizerParams().publish_period,
+            X_WL=label_pose_W(scenario.object.xy_m, scenario.table.top_center_xyz_m[2]))
     faults = apply_faults(builder, scenario, plant=plant, secondary_sensors=sensor_block, object_body=object_body,
                           hand_faults=hand_systems.spliced)
     _export(builder, plant, puma, controller, hand_systems, supervisor)
+    if operator:
+        builder.ExportInput(supervisor.GetInputPort("operator_request"), "supervisor.operator_request")
     blocks = {"hand": hand_systems.diagram, "puma_controller": controller, "supervisor": supervisor,
               "secondary_sensors": sensor_block}
     loggers = {}
@@ -312,8 +332,8 @@ def build_station(scenario: Scenario, meshcat=None) -> Station:
                    hand_systems=hand_systems, puma_controller=arm_controller, supervisor=supervisor_system,
                    sensors=sensors, object_body=object_body, object_spec=spec, X_WO_initial=X_WO, mode=mode,
                    break_torque_Nm=break_torque, q_arm_initial=q_arm_initial, loggers=loggers, meshcat=meshcat,
-                   visualizer=visualizer, faults=faults, blocks=blocks, clocks=clocks, buffers=buffers)
-
+                   visualizer=visualizer, faults=faults, blocks=blocks, clocks=clocks, buffers=buffers,
+                   hand_state_display=display)
 
 
 def _default_break_torque(spec) -> float:

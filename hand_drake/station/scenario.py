@@ -167,6 +167,10 @@ class ArmConfig:
 class VisualizationConfig:
     meshcat: bool = False
     show_contact_forces: bool = True
+    # Draw what the hand senses in Meshcat (hand_drake/station/hand_state_display.py): the
+    # taxel pressures on the pads, the inferred clutch states, the running primitive. Only
+    # with a Meshcat; publish-only, so it changes no simulation or report.
+    show_hand_state: bool = False
 
 
 @dataclass(frozen=True)

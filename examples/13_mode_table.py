@@ -1,11 +1,11 @@
-"""Example 12: the README's table of the five grasp modes (Fig. 7), the egg and the hammer.
+"""Example 13: the README's table of the five grasp modes (Fig. 7), the egg and the hammer.
 
 One episode of each mode's default object, then the egg and the hammer in their own mode
 (spherical), all at the default spot with seed 0 and the default sensor model; prints one
 Markdown row per episode (result, attempts, lift, slip relative to the palm, τ_break, the
 largest contact force, simulated time). Takes about a minute of simulated time:
 
-    python examples/12_mode_table.py
+    python examples/13_mode_table.py
 """
 
 from hand_drake.episode.runner import run_episode
