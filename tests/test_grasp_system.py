@@ -114,12 +114,13 @@ def test_a_can_beyond_the_arms_reach_fails_at_once_and_the_arm_never_moves():
 
 @pytest.fixture(scope="module")
 def regrasp():
-    """The irregular prism of Fig. 19 turned 16.5°, 1.7 cm nearer the robot and 1.4 cm to
-    the side (trial 6 of the standing-shape campaign of seed 0, with its seed): the first
-    approaches fail, a later one holds (Fig. 20's loop)."""
-    scenario = with_overrides(Scenario(), object={"name": "irregular_prism", "xy_m": [0.602797708411479,
-                                                                                    0.013725536553714383],
-                                                  "yaw_deg": 16.528358743064786}, seed=884961577)
+    """The irregular prism of Fig. 19 turned 84.6°, 2.9 cm further out and 2.1 cm to the
+    side (trial 28 of the standing-shape campaign of seed 0, with its seed): the first
+    approaches fail (closure rejects what flex sensed), a later one holds (Fig. 20's loop).
+    (The placement used before, trial 6, is now held at the first attempt.)"""
+    scenario = with_overrides(Scenario(), object={"name": "irregular_prism", "xy_m": [0.6492042117062029,
+                                                                                    -0.020804241344166925],
+                                                  "yaw_deg": 84.55820981045571}, seed=2131373154)
     return run_episode(scenario)
 
 
