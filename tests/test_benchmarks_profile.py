@@ -15,8 +15,9 @@ def test_a_tiny_profile_accounts_for_every_system_and_the_rest(tmp_path, capsys)
     report = json.loads(path.read_text())
     systems = report["systems"]
     assert systems["hand_servo"]["calls"] == 10 and systems["hand_servo"]["systems"] == 1
-    assert systems["finger drives (breakaway)"]["systems"] == 3
-    assert systems["finger drives (breakaway)"]["calls"] == 3 * 20, "every plant step"
+    # The four drives: one callback every plant step; the primary sensors: every servo period.
+    assert systems["hand_drives_and_sensors"]["calls"] == 20, "every plant step"
+    assert systems["hand_drives_and_sensors sample"]["calls"] == 10, "every servo period"
     assert systems["tactile arrays"]["systems"] == 10 and systems["fingertip force/moment"]["systems"] == 3
     assert systems["puma_controller"]["calls"] == 3 and systems["supervisor"]["calls"] == 1
     python = sum(r["seconds"] for r in systems.values())

@@ -33,15 +33,14 @@ def test_station_top_level_is_fig_27():
     assert {"plant", "scene_graph", "loggers"} <= set(systems)
     for block in ("PC/AT servo 1.75 ms", "PUMA controller 7 ms", "VAXstation supervisor", "secondary sensors"):
         assert sum(block in name for name in systems) == 1, (block, systems)
-    assert "hand_servo" not in text and "hand_drive_thumb" not in text  # inside the hand's block
+    assert "hand_servo" not in text and "hand_drives_and_sensors" not in text  # inside the hand's block
 
 
 def test_station_wiring_names_every_subsystem():
     text = expected_diagrams()["station_default_wiring.dot"]
     systems = set(_systems(text))
-    for system in ("plant", "puma_controller", "hand_servo", "supervisor", "hand_drive_thumb", "hand_drive_palm",
-                   "hand_encoders", "hand_tendon_tension", "hand_potentiometers", "hand_palm_tactile",
-                   "hand_thumb_tip_ft", "log hand.clutch_state"):
+    for system in ("plant", "puma_controller", "hand_servo", "supervisor", "hand_drives_and_sensors",
+                   "hand_palm_tactile", "hand_thumb_tip_ft", "log hand.clutch_state"):
         assert system in systems, system
 
 

@@ -14,6 +14,7 @@ from hand_drake.control.slip_inference import (
     TURNING_COUNTS, clutch_memory_rad, infer_clutch_state, slip_threshold_rad)
 from hand_drake.hand.breakaway_clutch import BreakawayFingerDrive
 from hand_drake.hand.clutch_state_machine import ENGAGED, REWINDING, SLIPPING
+from hand_drake.hand.drives_and_sensors import HandDrivesAndSensors
 from hand_drake.hand.palm_drive import PalmDrive
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.upenn_hand import UPennHandParams
@@ -28,6 +29,9 @@ SERVO_PERIOD = S.period_s
 # The peg breakaway of tests/test_hand_breakaway_clutch.py.
 PEG = Peg(radius_m=1.5 * CM, p_HoPo_H=(-0.47 * CM, 0.0, 3.97 * CM))
 DRIVE_TRUTH_PORTS = {"clutch_state", "break_torque", "slip_memory"}
+# The outputs of the hand's drives-and-sensors system (one system for the four drives and the
+# primary sensors) that are sensor readings; its other outputs are the drives' own state.
+PRIMARY_SENSOR_PORTS = {"encoder_counts", "motor_position_measured", "joint_position_measured", "tendon_torque_measured"}
 # Drake primitives a signal passes through unchanged in kind (the walk goes on to their inputs).
 PASS_THROUGH = {"Multiplexer", "Demultiplexer", "MatrixGain", "PassThrough", "Gain"}
 
@@ -98,6 +102,9 @@ def test_the_supervisor_and_the_servo_read_no_drive_internal_state():
         assert sources, f"supervisor input {name} is connected"
         for leaf, port in sources:
             assert not isinstance(leaf, (BreakawayFingerDrive, PalmDrive)), f"{name} reads a drive's {port.get_name()}"
+            if isinstance(leaf, HandDrivesAndSensors):
+                assert port.get_name() in PRIMARY_SENSOR_PORTS, f"{name} reads the drives' {port.get_name()}"
+                continue
             module = type(leaf).__module__
             if name in ("arm_state", "body_poses"):  # the arm's joint encoders; the hand's kinematics
                 assert type(leaf).__name__ == "MultibodyPlant", name
@@ -109,6 +116,8 @@ def test_the_supervisor_and_the_servo_read_no_drive_internal_state():
     for name, sources in _input_sources(servo, parents).items():
         for leaf, port in sources:
             assert not isinstance(leaf, (BreakawayFingerDrive, PalmDrive)), f"servo {name} reads a drive"
+            if isinstance(leaf, HandDrivesAndSensors):
+                assert port.get_name() in PRIMARY_SENSOR_PORTS, f"servo {name} reads the drives' {port.get_name()}"
             assert port.get_name() not in DRIVE_TRUTH_PORTS
     delivered = _input_sources(servo, parents)["motor_torque_measured"]
     assert [(type(leaf), port.get_name()) for leaf, port in delivered] == [(HandServo, "torque_commanded")]

@@ -3,7 +3,8 @@ sample every 1.75 ms (tactile arrays and fingertip F/T every supervisor period),
 servo computes every 1.75 ms, the PUMA controller every 7 ms, the supervisor every 28 ms.
 
 Event times are logged from the simulation itself: every hand_drake system does its work in
-one ``_update`` callback, which the test wraps to record the context time of each call.
+an ``_update`` callback (and the hand's drives-and-sensors system its sensors' sampling in
+``_sample``), which the test wraps to record the context time of each call.
 Phases: the sensors, the PUMA controller and the supervisor fire at whole multiples of their
 periods; the hand servo fires half a period after its encoders sample (its computation
 delay, one plant step: HandServo docstring), and the drives half a plant step after each
@@ -17,7 +18,7 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import EventStatus
 
-from hand_drake.benchmarks.profile import wrapped_updates
+from hand_drake.benchmarks.profile import callback_name, wrapped_updates
 from hand_drake.station.builder import build_station
 from hand_drake.station.scenario import Scenario, scenario_from_data
 
@@ -31,9 +32,9 @@ def logged_update_times():
     times = defaultdict(list)
 
     def wrap(original):
-        def logged(self, context, *args):
-            times[self.get_name()].append(context.get_time())
-            return original(self, context, *args)
+        def logged(self, context, *args, **kwargs):
+            times[callback_name(self, original)].append(context.get_time())
+            return original(self, context, *args, **kwargs)
         return logged
 
     with wrapped_updates(wrap):
@@ -44,12 +45,14 @@ def _expected_schedule(scenario):
     """{system name prefix: (period s, phase s)} of the default station."""
     r, h = scenario.rates, scenario.plant.time_step_s
     servo, arm, supervisor = r.hand_servo_period_s, r.puma_controller_period_s, r.supervisor_period_s
-    return {"hand_encoders": (servo, 0.0), "hand_potentiometers": (servo, 0.0), "hand_tendon_tension": (servo, 0.0),
-            "hand_servo": (servo, servo / 2.0), "hand_drive_": (h, h / 2.0), "puma_controller": (arm, 0.0),
+    return {"hand_drives_and_sensors sample": (servo, 0.0),  # the encoders, potentiometers, tendon sensors
+            "hand_servo": (servo, servo / 2.0), "hand_drives_and_sensors": (h, h / 2.0), "puma_controller": (arm, 0.0),
             "supervisor": (supervisor, 0.0), "_tactile": (supervisor, 0.0), "_tip_ft": (supervisor, 0.0)}
 
 
 def _schedule_of(name, schedule):
+    if name in schedule:
+        return schedule[name]
     matches = [v for prefix, v in schedule.items() if name.startswith(prefix) or name.endswith(prefix)]
     assert len(matches) == 1, f"no expected rate for system {name!r}"
     return matches[0]
@@ -63,7 +66,8 @@ def test_every_discrete_event_fires_on_its_own_period(supervisor_period_s):
         station = build_station(scenario)
         simulator = station.create_simulator()
         simulator.AdvanceTo(DURATION_S)
-    assert {"hand_servo", "puma_controller", "supervisor", "hand_encoders", "hand_drive_thumb"} <= set(times)
+    assert {"hand_servo", "puma_controller", "supervisor", "hand_drives_and_sensors",
+            "hand_drives_and_sensors sample"} <= set(times)
     for name, logged in times.items():
         period, phase = _schedule_of(name, schedule)
         t = np.array([x for x in logged if x > 0.0])  # initialisation events aside

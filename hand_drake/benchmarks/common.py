@@ -13,10 +13,15 @@ import platform
 import resource
 import sys
 import time
+from dataclasses import replace
 
 from hand_drake.errors import InputError
 from hand_drake.io import check_output_path, write_json_report
+from hand_drake.params.rates import Rates
 from hand_drake.station.builder import add_station_plant, build_station
+
+#: The plant step the targets are stated against (the thesis station's, 0.875 ms).
+REFERENCE_PLANT_STEP_S = Rates().plant_time_step_s
 
 
 def cpu_model() -> str:
@@ -107,6 +112,21 @@ def physics_floor_s_per_s(scenario, duration_s: float) -> dict:
     wall = time.perf_counter() - start
     return {"sim_time_s": duration_s, "wall_time_s": wall, "wall_per_sim_s": wall / duration_s,
             "steps": round(duration_s / scenario.plant.time_step_s)}
+
+
+def physics_floors(scenario, duration_s: float) -> dict:
+    """The physics floor (:func:`physics_floor_s_per_s`) over ``duration_s`` at the
+    reference plant step (0.875 ms) and at ``scenario``'s own step, measured one after the
+    other: {"reference": ..., "in_use": ...}, each with its ``time_step_s``. When the
+    scenario's step is the reference, the two are one measurement."""
+    step = scenario.plant.time_step_s
+    floors = {}
+    if step != REFERENCE_PLANT_STEP_S:
+        reference = replace(scenario, plant=replace(scenario.plant, time_step_s=REFERENCE_PLANT_STEP_S))
+        floors["reference"] = dict(physics_floor_s_per_s(reference, duration_s), time_step_s=REFERENCE_PLANT_STEP_S)
+    floors["in_use"] = dict(physics_floor_s_per_s(scenario, duration_s), time_step_s=step)
+    floors.setdefault("reference", floors["in_use"])
+    return floors
 
 
 def positive(name: str, value, *, integer: bool = False):

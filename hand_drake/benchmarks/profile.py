@@ -1,11 +1,13 @@
 """Where the station's time goes, per system:
 ``python -m hand_drake.benchmarks.profile [--duration 5] [--json PATH]``.
 
-Every hand_drake LeafSystem does its work in one Python callback, ``_update`` (the
-periodic update; the PUMA controller's initialisation aside). Before the station is built,
-each class's ``_update`` is wrapped in a ``time.perf_counter`` timer keyed by the system's
-name, so the table shows, per system: calls, total wall time, mean per call and the share
-of the run. What the callbacks do not account for is the C++ side — the MultibodyPlant's
+Every hand_drake LeafSystem does its work in Python callbacks named ``_update`` (the
+periodic update; the PUMA controller's initialisation aside) or ``_sample`` (a second
+periodic update: the primary sensors' sampling in the hand's drives-and-sensors system).
+Before the station is built, each class's callbacks are wrapped in a ``time.perf_counter``
+timer keyed by :func:`callback_name` (the system's name; `` sample`` appended for
+``_sample``), so the table shows, per callback: calls, total wall time, mean per call and
+the share of the run. What the callbacks do not account for is the C++ side — the MultibodyPlant's
 discrete step (SAP), geometry queries, contact results, the Drake primitives (Multiplexer,
 MatrixGain, ZeroOrderHold, loggers) and the framework's event dispatch — and is listed as
 one row.
@@ -37,33 +39,45 @@ def leaf_system_classes() -> list:
     return classes
 
 
+CALLBACKS = {"_update": "", "_sample": " sample"}  # callback -> suffix of its name
+
+
+def callback_name(system, callback) -> str:
+    """The name a callback's calls are filed under: the system's name, with `` sample``
+    for its ``_sample``."""
+    return system.get_name() + CALLBACKS[callback.__name__]
+
+
 @contextmanager
 def wrapped_updates(wrap):
-    """While active, the ``_update`` of each of :func:`leaf_system_classes` is replaced by
-    ``wrap(original)`` (a function of ``(self, context, *args)``); restored afterwards."""
-    originals = {cls: cls.__dict__["_update"] for cls in leaf_system_classes() if "_update" in cls.__dict__}
-    for cls, original in originals.items():
-        cls._update = functools.wraps(original)(wrap(original))
+    """While active, every callback of :data:`CALLBACKS` of each of
+    :func:`leaf_system_classes` is replaced by ``wrap(original)`` (a function of
+    ``(self, context, *args)``; file its calls under ``callback_name(self, original)``);
+    restored afterwards."""
+    originals = {(cls, name): cls.__dict__[name] for cls in leaf_system_classes() for name in CALLBACKS
+                 if name in cls.__dict__}
+    for (cls, name), original in originals.items():
+        setattr(cls, name, functools.wraps(original)(wrap(original)))
     try:
         yield
     finally:
-        for cls, original in originals.items():
-            cls._update = original
+        for (cls, name), original in originals.items():
+            setattr(cls, name, original)
 
 
 @contextmanager
 def timed_updates():
-    """While active, every ``_update`` of :func:`leaf_system_classes` adds its wall time to
-    the yielded {system name: [calls, seconds]}."""
+    """While active, every callback of :func:`leaf_system_classes` adds its wall time to
+    the yielded {callback_name: [calls, seconds]}."""
     totals = defaultdict(lambda: [0, 0.0])
 
     def wrap(original):
-        def timed(self, *args):
+        def timed(self, *args, **kwargs):
             start = time.perf_counter()
             try:
-                return original(self, *args)
+                return original(self, *args, **kwargs)
             finally:
-                entry = totals[self.get_name()]
+                entry = totals[callback_name(self, original)]
                 entry[0] += 1
                 entry[1] += time.perf_counter() - start
         return timed
@@ -73,14 +87,11 @@ def timed_updates():
 
 
 def _group(name: str) -> str:
-    """Systems of one kind share a row: the 10 tactile arrays, the 3 fingertip sensors,
-    the 3 finger drives."""
+    """Systems of one kind share a row: the 10 tactile arrays, the 3 fingertip sensors."""
     if name.endswith("_tactile"):
         return "tactile arrays"
     if name.endswith("_tip_ft"):
         return "fingertip force/moment"
-    if name.startswith("hand_drive_") and name != "hand_drive_palm":
-        return "finger drives (breakaway)"
     return name
 
 

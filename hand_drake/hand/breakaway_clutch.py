@@ -18,8 +18,13 @@ with a deflection of τ / Kp.
 The physics of one update (the motor, the worms, the clutch's states, locating the
 breakaway, the reset on the open stops) is the pure function
 :func:`~hand_drake.hand.clutch_state_machine.step_clutch_drive` over a
-:class:`~hand_drake.hand.clutch_state_machine.ClutchState`; this system only reads that
-state and the inputs from its Context and writes the new state and worm torques back.
+:class:`~hand_drake.hand.clutch_state_machine.ClutchState`; :class:`FingerDriveModel` holds
+one finger's validated constants and calls it. Two Drake systems keep the state:
+:class:`BreakawayFingerDrive`, this one finger as a system of its own (ports below), and
+the station's :class:`~hand_drake.hand.drives_and_sensors.HandDrivesAndSensors`, all four
+drives and the primary sensors in one system (one Python callback per plant step). Both
+only read the state and the inputs from their Context and write the new state and worm
+torques back.
 
 Ports
 =====
@@ -47,9 +52,10 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.hand.clutch_state_machine import (  # noqa: F401 (re-exported)
-    CLUTCH_STATE_NAMES, ENGAGED, REWINDING, SLIP_EPS, SLIPPING, ClutchDriveConstants, ClutchState,
+    CLUTCH_STATE_NAMES, ENGAGED, MEMO_START, REWINDING, SLIP_EPS, SLIPPING, ClutchDriveConstants, ClutchState,
     clutch_state_at_rest, step_clutch_drive)
 from hand_drake.hand.hand_model import UPennHandModel, finger_joint_names
+from hand_drake.hand.worm_drive import drive_offset
 from hand_drake.params.upenn_hand import FINGERS
 
 
@@ -68,14 +74,17 @@ def check_break_torque(params, break_torque_Nm) -> float:
     return value
 
 
-class BreakawayFingerDrive(LeafSystem):
-    """The motor, worms and breakaway clutch of one finger (module docstring).
+class FingerDriveModel:
+    """One finger's drive in plain Python: its validated constants, where its joints are in
+    the hand state, its state at rest and its update (:func:`step_clutch_drive`). It holds
+    no state: :class:`BreakawayFingerDrive` (this finger alone) and
+    :class:`~hand_drake.hand.drives_and_sensors.HandDrivesAndSensors` (all four drives and
+    the primary sensors in one system) keep the :class:`ClutchState` in their Context.
 
     Args:
         model: the hand in the plant (finalised).
         finger: ``thumb``, ``finger_a`` or ``finger_b``.
         period_s: update period (s); the plant step is the physical choice.
-        offset_s: update phase (s); default half a period (after the plant's update).
         break_torque_Nm: initial τ_break (N·m); default k · ``default_reset_torque_Nm``.
         worm_efficiency: η; default the gear train's (0.65); 1.0 is Eq. 1's ideal case.
         break_torque_calibration_error: σ of the reset's calibration error ε, a fraction
@@ -84,16 +93,13 @@ class BreakawayFingerDrive(LeafSystem):
         calibration_seed: seed of the ε draws (with the finger's index), e.g. the scenario's.
     """
 
-    def __init__(self, model: UPennHandModel, finger: str, *, period_s: float, offset_s: float | None = None,
-                 break_torque_Nm: float | None = None, worm_efficiency: float | None = None,
-                 break_torque_calibration_error: float = 0.0, calibration_seed: int = 0):
-        super().__init__()
+    def __init__(self, model: UPennHandModel, finger: str, *, period_s: float, break_torque_Nm: float | None = None,
+                 worm_efficiency: float | None = None, break_torque_calibration_error: float = 0.0,
+                 calibration_seed: int = 0):
         p = model.params
         self.finger = finger
         joint1, joint2 = finger_joint_names(finger)
         period = require_finite_in_range("drive period", period_s, 1e-6, 0.1, unit="s")
-        offset = 0.5 * period if offset_s is None else require_finite_in_range(
-            "drive offset", offset_s, 0.0, period, unit="s")
         eta = p.gear_train.worm_efficiency if worm_efficiency is None else require_finite_in_range(
             "worm efficiency", worm_efficiency, 0.05, 1.0)
         clutch = p.breakaway
@@ -106,24 +112,82 @@ class BreakawayFingerDrive(LeafSystem):
                                         p.motor.peak_torque_Nm, unit="N·m")
         tau_break = check_break_torque(p, k * reset if break_torque_Nm is None else break_torque_Nm)
 
-        self._params = p
+        self.params = p
         sigma = require_finite_in_range("break torque calibration error", break_torque_calibration_error, 0.0, 0.1)
         if isinstance(calibration_seed, bool) or int(calibration_seed) != calibration_seed or calibration_seed < 0:
             raise InputError(f"calibration seed must be an integer ≥ 0, got {calibration_seed!r}")
-        self._constants = ClutchDriveConstants.from_params(
+        self.constants = ClutchDriveConstants.from_params(
             p, period, eta, k, calibration_error_std=sigma,
             calibration_seed=(int(calibration_seed), FINGERS.index(finger)))
         f = p.finger
         self._q1_open, self._q1_closed = f.joint1_open_rad, f.joint1_closed_rad
         self._q2_open, self._q2_closed = f.joint2_open_rad, f.joint2_closed_rad
         self._g1, self._g2 = p.gear_train.joint1_ratio, p.gear_train.joint2_ratio
-        self._iq1, self._iq2 = model.position_index(joint1), model.position_index(joint2)
-        self._iv1, self._iv2 = model.velocity_index(joint1), model.velocity_index(joint2)
+        #: Indices of (q1, q2, v1, v2) in the hand-instance state [q; v].
+        self.state_indices = (model.position_index(joint1), model.position_index(joint2),
+                              model.velocity_index(joint1), model.velocity_index(joint2))
+        #: The drive at rest, open, with no memory and the initial τ_break.
+        self.initial = clutch_state_at_rest(self._q1_open, self._q2_open, 0.0, 0.0, tau_break)
+
+    @property
+    def period(self) -> float:
+        return self.constants.period
+
+    def step(self, state: ClutchState, hand_state: list, torque_command: float) -> tuple[ClutchState, float, float]:
+        """:func:`step_clutch_drive` from the plant's hand state [q; v] (a list of floats)."""
+        iq1, iq2, iv1, iv2 = self.state_indices
+        return step_clutch_drive(self.constants, state, hand_state[iq1], hand_state[iq2], hand_state[iv1],
+                                 hand_state[iv2], torque_command)
+
+    def check_break_torque(self, break_torque_Nm: float) -> float:
+        """τ_break (N·m), or InputError outside (0, G1·η·τ_peak]."""
+        return check_break_torque(self.params, break_torque_Nm)
+
+    def at_joint_angles(self, state: ClutchState, q1: float, q2: float) -> ClutchState:
+        """The drive at rest with its wheels at joint angles (q1, q2) rad: θ = G2 (q2 − q2_open)
+        and s = θ/G1 − (q1 − q1_open); τ_break is ``state``'s. Raises InputError if the pose is
+        out of range or needs s < 0 (joint 1 further closed than joint 2 allows: no slip of
+        the clutch reaches it)."""
+        q1 = require_finite_in_range("joint 1 angle", q1, self._q1_open, self._q1_closed, unit="rad")
+        q2 = require_finite_in_range("joint 2 angle", q2, self._q2_open, self._q2_closed, unit="rad")
+        theta = self._g2 * (q2 - self._q2_open)
+        slip = theta / self._g1 - (q1 - self._q1_open)
+        if slip < -SLIP_EPS:
+            raise InputError(f"joint angles ({q1:g}, {q2:g}) rad are not reachable: joint 1 may be at most "
+                             f"{self._q1_open + theta / self._g1:g} rad at joint 2 = {q2:g} rad")
+        return clutch_state_at_rest(q1, q2, theta, max(0.0, slip), state.tau_break)
+
+
+class BreakawayFingerDrive(LeafSystem):
+    """The motor, worms and breakaway clutch of one finger, alone (module docstring); the
+    station's hand holds all four drives in one system
+    (:class:`~hand_drake.hand.drives_and_sensors.HandDrivesAndSensors`).
+
+    Args:
+        model: the hand in the plant (finalised).
+        finger: ``thumb``, ``finger_a`` or ``finger_b``.
+        period_s: update period (s); the plant step is the physical choice.
+        offset_s: update phase (s); default half a period (after the plant's update).
+        break_torque_Nm, worm_efficiency, break_torque_calibration_error, calibration_seed:
+            as :class:`FingerDriveModel`.
+    """
+
+    def __init__(self, model: UPennHandModel, finger: str, *, period_s: float, offset_s: float | None = None,
+                 break_torque_Nm: float | None = None, worm_efficiency: float | None = None,
+                 break_torque_calibration_error: float = 0.0, calibration_seed: int = 0):
+        super().__init__()
+        self.finger = finger
+        self._drive = FingerDriveModel(model, finger, period_s=period_s, break_torque_Nm=break_torque_Nm,
+                                       worm_efficiency=worm_efficiency,
+                                       break_torque_calibration_error=break_torque_calibration_error,
+                                       calibration_seed=calibration_seed)
+        period = self._drive.period
+        offset = drive_offset(period, offset_s)
 
         # One discrete-state group per output port (ClutchState's fields in order, and the
         # worm torques a step returns), and one for the rest of ClutchState (its fields from
         # q1_prev on).
-        initial = clutch_state_at_rest(self._q1_open, self._q2_open, 0.0, 0.0, tau_break)
+        initial = self._drive.initial
         self._torque_in = self.DeclareVectorInputPort("torque_commanded", 1)
         self._state_in = self.DeclareVectorInputPort("hand_state", model.num_states)
         self._desired = self.DeclareDiscreteState(BasicVector(initial[0:4]))
@@ -132,7 +196,7 @@ class BreakawayFingerDrive(LeafSystem):
         self._clutch_state = self.DeclareDiscreteState(BasicVector([float(initial.mode)]))
         self._break_torque = self.DeclareDiscreteState(BasicVector([initial.tau_break]))
         self._slip = self.DeclareDiscreteState(BasicVector([initial.slip]))
-        self._memo = self.DeclareDiscreteState(BasicVector(initial[_MEMO:]))
+        self._memo = self.DeclareDiscreteState(BasicVector(initial[MEMO_START:]))
         self.DeclareStateOutputPort("desired_state", self._desired)
         self.DeclareStateOutputPort("motor_state", self._motor_state)
         self.DeclareStateOutputPort("joint_torque", self._joint_torque)
@@ -145,25 +209,15 @@ class BreakawayFingerDrive(LeafSystem):
     def set_break_torque(self, context, break_torque_Nm: float):
         """Sets τ_break (N·m) in this system's ``context``, as if the finger had just been
         reset; raises InputError outside (0, G1·η·τ_peak]."""
-        value = check_break_torque(self._params, break_torque_Nm)
+        value = self._drive.check_break_torque(break_torque_Nm)
         context.get_mutable_discrete_state(self._break_torque).SetAtIndex(0, value)
 
     def set_joint_angles(self, context, q1: float, q2: float):
         """Puts the drive in this system's ``context`` at rest with its wheels at joint
-        angles (q1, q2) rad: θ = G2 (q2 − q2_open) and s = θ/G1 − (q1 − q1_open). Raises
-        InputError if the pose is out of range or needs s < 0 (joint 1 further closed than
-        joint 2 allows: no slip of the clutch reaches it)."""
-        q1 = require_finite_in_range("joint 1 angle", q1, self._q1_open, self._q1_closed, unit="rad")
-        q2 = require_finite_in_range("joint 2 angle", q2, self._q2_open, self._q2_closed, unit="rad")
-        theta = self._g2 * (q2 - self._q2_open)
-        slip = theta / self._g1 - (q1 - self._q1_open)
-        if slip < -SLIP_EPS:
-            raise InputError(f"joint angles ({q1:g}, {q2:g}) rad are not reachable: joint 1 may be at most "
-                             f"{self._q1_open + theta / self._g1:g} rad at joint 2 = {q2:g} rad")
-        slip = max(0.0, slip)
-        # τ_break, and the last step's worm torques, stay as they are.
-        tau_break = self.drive_state(context).tau_break
-        self._write(context.get_mutable_discrete_state(), clutch_state_at_rest(q1, q2, theta, slip, tau_break), None)
+        angles (q1, q2) rad (:meth:`FingerDriveModel.at_joint_angles`); τ_break, and the
+        last step's worm torques, stay as they are."""
+        new = self._drive.at_joint_angles(self.drive_state(context), q1, q2)
+        self._write(context.get_mutable_discrete_state(), new, None)
 
     def drive_state(self, context) -> ClutchState:
         """The drive's :class:`ClutchState` in this system's ``context``."""
@@ -176,12 +230,10 @@ class BreakawayFingerDrive(LeafSystem):
 
     # --- the update ----------------------------------------------------------------------
     def _update(self, context, discrete_state):
-        # Plain Python floats throughout: numpy scalars would cost several times as much
-        # (this runs every plant step for each finger).
-        x = self._state_in.Eval(context).tolist()
+        # Plain Python floats throughout: numpy scalars would cost several times as much.
         before = self.drive_state(context)
-        after, tau1, tau2 = step_clutch_drive(self._constants, before, x[self._iq1], x[self._iq2], x[self._iv1],
-                                              x[self._iv2], float(self._torque_in.Eval(context)[0]))
+        after, tau1, tau2 = self._drive.step(before, self._state_in.Eval(context).tolist(),
+                                             float(self._torque_in.Eval(context)[0]))
         discrete_state.set_value(self._joint_torque, [tau1, tau2])
         self._write(discrete_state, after, before)
 
@@ -196,8 +248,5 @@ class BreakawayFingerDrive(LeafSystem):
             discrete_state.set_value(self._break_torque, [new.tau_break])
         if old is None or new.slip != old.slip:
             discrete_state.set_value(self._slip, [new.slip])
-        discrete_state.set_value(self._memo, new[_MEMO:])
+        discrete_state.set_value(self._memo, new[MEMO_START:])
 
-
-# ClutchState's fields from here on are the drive's memo group.
-_MEMO = ClutchState._fields.index("q1_prev")

@@ -140,6 +140,10 @@ class ClutchState(NamedTuple):
     reset_error: float = 0.0  #: the calibration error ε of the current (last) reset.
 
 
+# ClutchState's fields from here on are the drive's memory (a drive system's "memo" group).
+MEMO_START = ClutchState._fields.index("q1_prev")
+
+
 def clutch_state_at_rest(q1: float, q2: float, theta: float, slip: float, tau_break: float) -> ClutchState:
     """The drive at rest, engaged, with its wheels at joint angles (q1, q2) rad, the motor at
     ``theta`` (motor rad), memory ``slip`` (joint-1 rad) and τ_break (N·m)."""

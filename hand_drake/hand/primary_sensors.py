@@ -2,8 +2,11 @@
 
 "Primary sensors are the optical encoders, the tendon tension sensors, and joint
 potentiomotors. These are read directly by the PC/AT and used in the low-level control of
-the hand." Each system here samples its signal every ``period_s`` (the servo's 1.75 ms) into
-its state and outputs from state:
+the hand." Each reading is a plain class (:class:`EncoderReading`,
+:class:`PotentiometerReading`, :class:`TendonReading`); the station samples all three in
+its :class:`~hand_drake.hand.drives_and_sensors.HandDrivesAndSensors` (with the drives, one
+system), and each has a system of its own here, which samples its signal every
+``period_s`` (the servo's 1.75 ms) into its state and outputs from state:
 
 * :class:`MotorEncoders` — Disk Instruments size-11 encoders, 4000 counts/rev, on the four
   motor shafts: integer counts (a counter, so the count is floor(θ / count)) and the angle
@@ -38,7 +41,8 @@ POTENTIOMETER_JOINTS = tuple(j for f in FINGERS for j in finger_joint_names(f)) 
 _OFFSET_STREAM = 0x0FF5E7  # keeps the tendon offsets' draw apart from the noise's
 
 
-def _check_period(period_s):
+def check_sensor_period(period_s) -> float:
+    """A sensor's sample period (s), or InputError outside [1 µs, 1 s]."""
     return require_finite_in_range("sensor period", period_s, 1e-6, 1.0, unit="s")
 
 
@@ -63,6 +67,67 @@ class _Imperfection:
         return values
 
 
+# --- the readings, in plain Python (the systems below, and HandDrivesAndSensors, call them)
+class EncoderReading:
+    """A size-11 encoder's counter: ``counts_per_rev`` counts per motor revolution."""
+
+    def __init__(self, counts_per_rev: int):
+        if isinstance(counts_per_rev, bool) or int(counts_per_rev) != counts_per_rev or counts_per_rev <= 0:
+            raise InputError(f"encoder counts per revolution must be a positive integer, got {counts_per_rev!r}")
+        self.rad_per_count = 2.0 * math.pi / counts_per_rev
+
+    def counts(self, thetas) -> list:
+        """The counts (floats, integer-valued) of motor angles ``thetas`` (rad): floor(θ / count)."""
+        rad_per_count = self.rad_per_count
+        return [float(math.floor(theta / rad_per_count)) for theta in thetas]
+
+    def angles(self, counts) -> list:
+        """The angles (rad) ``counts`` stand for."""
+        return [c * self.rad_per_count for c in counts]
+
+
+class PotentiometerReading:
+    """The seven joint potentiometers (``POTENTIOMETER_JOINTS``) of the hand in ``model``,
+    sampled every ``period_s`` (the noise of a sample is drawn from its index)."""
+
+    def __init__(self, model: UPennHandModel, *, period_s: float, resolution_rad: float = 0.0,
+                 noise_std_rad: float = 0.0, seed: int = 0):
+        self.period = check_sensor_period(period_s)
+        self._imperfection = _Imperfection("potentiometer", resolution_rad, noise_std_rad, seed, "rad")
+        self.indices = [model.position_index(j) for j in POTENTIOMETER_JOINTS]
+
+    def read(self, hand_state: np.ndarray, time_s: float) -> np.ndarray:
+        """The reading (rad) at ``time_s`` of the hand-instance state [q; v] (an array)."""
+        angles = hand_state[self.indices]
+        if self._imperfection.active:
+            angles = self._imperfection.apply(angles, round(time_s / self.period))
+        return angles
+
+
+class TendonReading:
+    """The three tendon-tension sensors (one per finger's joint 2), sampled every
+    ``period_s``; the zero offsets are drawn once from ``seed``."""
+
+    def __init__(self, *, period_s: float, resolution_Nm: float = 0.0, noise_std_Nm: float = 0.0,
+                 offset_std_Nm: float = 0.0, seed: int = 0):
+        self.period = check_sensor_period(period_s)
+        self._imperfection = _Imperfection("tendon tension", resolution_Nm, noise_std_Nm, seed, "N·m")
+        offset_std = require_finite_in_range("tendon tension offset standard deviation", offset_std_Nm, 0.0, None,
+                                             unit="N·m")
+        # Drawn once, from a stream of its own (the noise draws from (seed, sample index)).
+        self.offsets_Nm = (np.random.default_rng([int(seed), _OFFSET_STREAM]).normal(0.0, offset_std, len(FINGERS))
+                           if offset_std > 0.0 else np.zeros(len(FINGERS)))
+
+    def read(self, torques: list, time_s: float):
+        """The reading (N·m) at ``time_s`` of the fingers' joint-2 worm torques ``torques``."""
+        if self.offsets_Nm.any():
+            torques = np.array(torques) + self.offsets_Nm
+        if self._imperfection.active:
+            torques = self._imperfection.apply(np.array(torques), round(time_s / self.period))
+        return torques
+
+
+# --- each sensor as a Drake system of its own -------------------------------------------------
 class MotorEncoders(LeafSystem):
     """Quantised motor angles of the four hand motors.
 
@@ -73,19 +138,17 @@ class MotorEncoders(LeafSystem):
 
     def __init__(self, counts_per_rev: int, *, period_s: float):
         super().__init__()
-        if isinstance(counts_per_rev, bool) or int(counts_per_rev) != counts_per_rev or counts_per_rev <= 0:
-            raise InputError(f"encoder counts per revolution must be a positive integer, got {counts_per_rev!r}")
-        self._rad_per_count = 2.0 * math.pi / counts_per_rev
+        self._reading = EncoderReading(counts_per_rev)
         self._inputs = [self.DeclareVectorInputPort(f"motor_state_{m}", 2) for m in MOTORS]
         self._counts = self.DeclareDiscreteState(len(MOTORS))
         self._angles = self.DeclareDiscreteState(len(MOTORS))
         self.DeclareStateOutputPort("encoder_counts", self._counts)
         self.DeclareStateOutputPort("motor_position_measured", self._angles)
-        self.DeclarePeriodicDiscreteUpdateEvent(_check_period(period_s), 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(check_sensor_period(period_s), 0.0, self._update)
 
     @property
     def rad_per_count(self) -> float:
-        return self._rad_per_count
+        return self._reading.rad_per_count
 
     def sample_now(self, context):
         """Takes a sample into this system's ``context`` now (e.g. before simulating, so the
@@ -93,10 +156,9 @@ class MotorEncoders(LeafSystem):
         self._update(context, context.get_mutable_discrete_state())
 
     def _update(self, context, discrete_state):
-        rad_per_count = self._rad_per_count
-        counts = [float(math.floor(port.Eval(context)[0] / rad_per_count)) for port in self._inputs]
+        counts = self._reading.counts([port.Eval(context)[0] for port in self._inputs])
         discrete_state.set_value(self._counts, counts)
-        discrete_state.set_value(self._angles, [c * rad_per_count for c in counts])
+        discrete_state.set_value(self._angles, self._reading.angles(counts))
 
 
 class JointPotentiometers(LeafSystem):
@@ -109,23 +171,19 @@ class JointPotentiometers(LeafSystem):
     def __init__(self, model: UPennHandModel, *, period_s: float, resolution_rad: float = 0.0,
                  noise_std_rad: float = 0.0, seed: int = 0):
         super().__init__()
-        self._period = _check_period(period_s)
-        self._imperfection = _Imperfection("potentiometer", resolution_rad, noise_std_rad, seed, "rad")
-        self._indices = [model.position_index(j) for j in POTENTIOMETER_JOINTS]
+        self._reading = PotentiometerReading(model, period_s=period_s, resolution_rad=resolution_rad,
+                                             noise_std_rad=noise_std_rad, seed=seed)
         self._state_in = self.DeclareVectorInputPort("hand_state", model.num_states)
-        self._angles = self.DeclareDiscreteState(len(self._indices))
+        self._angles = self.DeclareDiscreteState(len(POTENTIOMETER_JOINTS))
         self.DeclareStateOutputPort("joint_position_measured", self._angles)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._reading.period, 0.0, self._update)
 
     def sample_now(self, context):
         """Takes a sample into this system's ``context`` now."""
         self._update(context, context.get_mutable_discrete_state())
 
     def _update(self, context, discrete_state):
-        angles = self._state_in.Eval(context)[self._indices]
-        if self._imperfection.active:
-            angles = self._imperfection.apply(angles, round(context.get_time() / self._period))
-        discrete_state.set_value(self._angles, angles)
+        discrete_state.set_value(self._angles, self._reading.read(self._state_in.Eval(context), context.get_time()))
 
 
 class TendonTension(LeafSystem):
@@ -138,17 +196,17 @@ class TendonTension(LeafSystem):
     def __init__(self, *, period_s: float, resolution_Nm: float = 0.0, noise_std_Nm: float = 0.0,
                  offset_std_Nm: float = 0.0, seed: int = 0):
         super().__init__()
-        self._period = _check_period(period_s)
-        self._imperfection = _Imperfection("tendon tension", resolution_Nm, noise_std_Nm, seed, "N·m")
-        offset_std = require_finite_in_range("tendon tension offset standard deviation", offset_std_Nm, 0.0, None,
-                                             unit="N·m")
-        # Drawn once, from a stream of its own (the noise draws from (seed, sample index)).
-        self.offsets_Nm = (np.random.default_rng([int(seed), _OFFSET_STREAM]).normal(0.0, offset_std, len(FINGERS))
-                           if offset_std > 0.0 else np.zeros(len(FINGERS)))
+        self._reading = TendonReading(period_s=period_s, resolution_Nm=resolution_Nm, noise_std_Nm=noise_std_Nm,
+                                      offset_std_Nm=offset_std_Nm, seed=seed)
         self._inputs = [self.DeclareVectorInputPort(f"joint_torque_{f}", 2) for f in FINGERS]
         self._torques = self.DeclareDiscreteState(BasicVector(np.zeros(len(FINGERS))))
         self.DeclareStateOutputPort("tendon_torque_measured", self._torques)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._period, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._reading.period, 0.0, self._update)
+
+    @property
+    def offsets_Nm(self) -> np.ndarray:
+        """The sensors' zero offsets (N·m), drawn once."""
+        return self._reading.offsets_Nm
 
     def sample_now(self, context):
         """Takes a sample into this system's ``context`` now."""
@@ -156,8 +214,4 @@ class TendonTension(LeafSystem):
 
     def _update(self, context, discrete_state):
         torques = [port.Eval(context)[1] for port in self._inputs]
-        if self.offsets_Nm.any():
-            torques = np.array(torques) + self.offsets_Nm
-        if self._imperfection.active:
-            torques = self._imperfection.apply(np.array(torques), round(context.get_time() / self._period))
-        discrete_state.set_value(self._torques, torques)
+        discrete_state.set_value(self._torques, self._reading.read(torques, context.get_time()))

@@ -40,10 +40,20 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from hand_drake.errors import require_finite_in_range
+
 
 # Motor speed (rad/s) below which an unpowered motor counts as stopped (1e-3 rad/s of the
 # motor is 1.6e-5 rad/s of joint 1).
 STANDSTILL_SPEED = 1e-3
+
+
+def drive_offset(period_s: float, offset_s: float | None) -> float:
+    """A drive's update phase (s) for its (validated) period: half a period by default
+    (after the plant's update), else ``offset_s`` if it is within [0, period]."""
+    if offset_s is None:
+        return 0.5 * period_s
+    return require_finite_in_range("drive offset", offset_s, 0.0, period_s, unit="s")
 
 
 def worm_torque(stiffness, damping, effort_limit, w, w_dot, q, q_dot) -> float:

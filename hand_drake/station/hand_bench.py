@@ -127,8 +127,8 @@ class HandBench:
             self.model.joint(name).set_angle(self.plant_context, angle)
         drive = self.systems.drive(finger)
         drive.set_joint_angles(drive.GetMyMutableContextFromRoot(self.context), q1, q2)
-        for sensor in (self.systems.encoders, self.systems.potentiometers):
-            sensor.sample_now(sensor.GetMyMutableContextFromRoot(self.context))
+        sensors = self.systems.drives_and_sensors
+        sensors.sample_now(sensors.GetMyMutableContextFromRoot(self.context), tendon=False)  # encoders, potentiometers
         self.hold()
 
     def palm_motor_angle(self, psi_rad: float) -> float:
@@ -138,8 +138,7 @@ class HandBench:
 
     def hold(self):
         """Every motor in position mode, holding where it is (fingers open, palm at ψ)."""
-        angles = [self.systems.drive(m).GetOutputPort("motor_state").Eval(
-            self.systems.drive(m).GetMyContextFromRoot(self.context))[0] for m in ("thumb", "finger_a", "finger_b")]
+        angles = [self.drive_output(m, "motor_state")[0] for m in ("thumb", "finger_a", "finger_b")]
         self.command([0, 0, 0, 0], angles + [self.palm_motor_angle(self.palm_angle_rad)])
 
     def advance(self, t: float):
@@ -169,8 +168,9 @@ class HandBench:
         return tuple(self.joint_angle(j) for j in PALM_JOINTS)
 
     def drive_output(self, motor: str, port: str) -> np.ndarray:
+        """``motor``'s output ``port`` (as its single-drive system's: ``motor_state``, ...)."""
         drive = self.systems.drive(motor)
-        return drive.GetOutputPort(port).Eval(drive.GetMyContextFromRoot(self.context)).copy()
+        return drive.output(drive.GetMyContextFromRoot(self.context), port)
 
     def contacts(self):
         """[(geometry A name, geometry B name, force on B in W (N), point in W (m))] from the

@@ -4,13 +4,13 @@
 :class:`~hand_drake.hand.hand_model.UPennHandModel`, one sub-diagram (``hand`` by default;
 the station names it after Fig. 27's PC/AT) holding:
 
-* three :class:`~hand_drake.hand.breakaway_clutch.BreakawayFingerDrive` and a
-  :class:`~hand_drake.hand.palm_drive.PalmDrive`, updating every plant step (half a step
-  after the plant), whose wheel angles feed the plant's desired-state input for the hand
-  (through a Multiplexer and a permutation MatrixGain, both Drake primitives: nothing in
-  Python runs per plant step but the drives' own updates);
-* the primary sensors (:mod:`hand_drake.hand.primary_sensors`) and the
-  :class:`~hand_drake.control.hand_servo.HandServo`, at the servo period (1.75 ms);
+* one :class:`~hand_drake.hand.drives_and_sensors.HandDrivesAndSensors`
+  (``hand_drives_and_sensors``): the three finger drives with their breakaway clutches and
+  the palm drive, updating every plant step (half a step after the plant), whose wheel
+  angles feed the plant's desired-state input for the hand straight from its state (one
+  Python callback per plant step), and the primary sensors (encoders, potentiometers,
+  tendon tension), sampling at the servo period (1.75 ms);
+* the :class:`~hand_drake.control.hand_servo.HandServo`, at the servo period;
 * whatever ``splice`` inserts between them (the station's encoder and motor faults,
   :func:`hand_drake.station.faults.apply_hand_faults`).
 
@@ -56,12 +56,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hand_drake.control.hand_servo import HandServo
-from hand_drake.hand.breakaway_clutch import BreakawayFingerDrive
+from hand_drake.hand.breakaway_clutch import FingerDriveModel
+from hand_drake.hand.drives_and_sensors import HandDrivesAndSensors
 from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
-from hand_drake.hand.palm_drive import PalmDrive
-from hand_drake.hand.primary_sensors import JointPotentiometers, MotorEncoders, TendonTension
+from hand_drake.hand.palm_drive import PalmDriveModel
+from hand_drake.hand.primary_sensors import EncoderReading, PotentiometerReading, TendonReading
 from hand_drake.params.hand_servo import HandServoParams
-from hand_drake.params.upenn_hand import FINGERS, MOTORS
+from hand_drake.params.upenn_hand import FINGERS
 
 
 @dataclass
@@ -71,18 +72,38 @@ class HandSystems:
     The systems are the leaves inside ``diagram`` (reach their contexts with
     ``GetMyContextFromRoot``); ``inputs`` and ``outputs`` are ports of ``diagram`` itself,
     to connect in the builder it was added to. (While ``splice`` runs, inside the
-    sub-diagram's own builder, they are the leaves' ports.)"""
+    sub-diagram's own builder, they are the leaves' ports.) The drives and the primary
+    sensors are one leaf, ``drives_and_sensors``; :meth:`drive` gives one drive in it, and
+    ``encoders``, ``potentiometers`` and ``tendon_tension`` name that leaf too (it has
+    their ports)."""
 
-    finger_drives: dict
-    palm_drive: object
-    encoders: object
-    potentiometers: object
-    tendon_tension: object
+    drives_and_sensors: object
     servo: object
     inputs: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
     diagram: object = None  # the hand sub-diagram
     spliced: dict = field(default_factory=dict)  # the systems ``splice`` inserted into it, by name
+
+    @property
+    def encoders(self):
+        return self.drives_and_sensors
+
+    @property
+    def potentiometers(self):
+        return self.drives_and_sensors
+
+    @property
+    def tendon_tension(self):
+        return self.drives_and_sensors
+
+    @property
+    def finger_drives(self) -> dict:
+        """{finger: its :class:`~hand_drake.hand.drives_and_sensors.DriveView`}."""
+        return {f: self.drives_and_sensors.drive(f) for f in FINGERS}
+
+    @property
+    def palm_drive(self):
+        return self.drives_and_sensors.drive("palm")
 
     def export(self, builder, prefix: str = "hand.") -> dict:
         """Exports every input and output of the table above as ``prefix + name``; returns
@@ -95,8 +116,9 @@ class HandSystems:
         return exported
 
     def drive(self, motor: str):
-        """The drive system of ``motor`` (a finger name or ``palm``)."""
-        return self.palm_drive if motor == "palm" else self.finger_drives[motor]
+        """The drive of ``motor`` (a finger name or ``palm``): a
+        :class:`~hand_drake.hand.drives_and_sensors.DriveView`."""
+        return self.drives_and_sensors.drive(motor)
 
     def match_plant(self, model: UPennHandModel, root_context):
         """Puts every drive's wheels where the plant's hand joints are in ``root_context``
@@ -109,8 +131,8 @@ class HandSystems:
             drive.set_joint_angles(drive.GetMyMutableContextFromRoot(root_context), j1, j2)
         psi = model.joint(PALM_JOINTS[0]).get_angle(plant_context)
         self.palm_drive.set_palm_angle(self.palm_drive.GetMyMutableContextFromRoot(root_context), psi)
-        for sensor in (self.encoders, self.potentiometers, self.tendon_tension):
-            sensor.sample_now(sensor.GetMyMutableContextFromRoot(root_context))
+        system = self.drives_and_sensors
+        system.sample_now(system.GetMyMutableContextFromRoot(root_context))
 
     def set_break_torques(self, root_context, break_torque_Nm: float):
         """Sets τ_break (N·m) of all three fingers, and the servo's prediction of it, as if
@@ -144,66 +166,32 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     (:attr:`HandSystems.spliced`).
     """
     from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import ConstantVectorSource, Demultiplexer, MatrixGain, Multiplexer
+    from pydrake.systems.primitives import ConstantVectorSource
 
     p = model.params
     period = plant.time_step() if drive_period_s is None else drive_period_s
     servo_params = servo_params or HandServoParams()
     outer, builder = builder, DiagramBuilder()  # everything below goes into the sub-diagram
 
-    def hand_state(destination):
-        """Feeds the sub-diagram's ``hand_state`` input (the plant's hand state) to ``destination``."""
-        if builder.num_input_ports() == 0:
-            builder.ExportInput(destination, "hand_state")
-        else:
-            builder.ConnectInput("hand_state", destination)
-
-    finger_drives = {}
-    for finger in FINGERS:
-        drive = builder.AddNamedSystem(f"hand_drive_{finger}", BreakawayFingerDrive(
-            model, finger, period_s=period, break_torque_Nm=break_torque_Nm, worm_efficiency=worm_efficiency,
-            break_torque_calibration_error=break_torque_calibration_error, calibration_seed=noise_seed))
-        hand_state(drive.GetInputPort("hand_state"))
-        finger_drives[finger] = drive
-    palm_drive = builder.AddNamedSystem("hand_drive_palm", PalmDrive(
-        model, period_s=period, worm_efficiency=worm_efficiency))
-    hand_state(palm_drive.GetInputPort("hand_state"))
-    drives = [finger_drives[f] for f in FINGERS] + [palm_drive]
-
-    # Wheel angles and rates → the plant's desired state [qd (7); vd (7)] in actuator order.
-    wheels = builder.AddNamedSystem("hand_wheels", Multiplexer([4] * len(FINGERS) + [2]))
-    permutation = np.zeros((2 * model.num_actuators, wheels.get_output_port().size()))
-    for i, finger in enumerate(FINGERS):
-        for k, joint in enumerate(finger_joint_names(finger)):
-            a = model.actuator_index(joint)
-            permutation[a, 4 * i + k] = 1.0
-            permutation[model.num_actuators + a, 4 * i + 2 + k] = 1.0
-    a = model.actuator_index(PALM_JOINTS[0])
-    permutation[a, 4 * len(FINGERS)] = 1.0
-    permutation[model.num_actuators + a, 4 * len(FINGERS) + 1] = 1.0
-    to_plant = builder.AddNamedSystem("hand_desired_state", MatrixGain(permutation))
-    for i, drive in enumerate(drives):
-        builder.Connect(drive.GetOutputPort("desired_state"), wheels.get_input_port(i))
-    builder.Connect(wheels.get_output_port(), to_plant.get_input_port())
-    builder.ExportOutput(to_plant.get_output_port(), "desired_state")
+    fingers = {finger: FingerDriveModel(
+        model, finger, period_s=period, break_torque_Nm=break_torque_Nm, worm_efficiency=worm_efficiency,
+        break_torque_calibration_error=break_torque_calibration_error, calibration_seed=noise_seed)
+        for finger in FINGERS}
+    palm = PalmDriveModel(model, period_s=period, worm_efficiency=worm_efficiency)
+    sensor_period = servo_params.period_s
+    drives = builder.AddNamedSystem("hand_drives_and_sensors", HandDrivesAndSensors(
+        model, fingers, palm, EncoderReading(p.motor.encoder_counts_per_rev),
+        PotentiometerReading(model, period_s=sensor_period, resolution_rad=potentiometer_resolution_rad,
+                             noise_std_rad=potentiometer_noise_std_rad, seed=noise_seed),
+        TendonReading(period_s=sensor_period, resolution_Nm=tendon_resolution_Nm, noise_std_Nm=tendon_noise_std_Nm,
+                      offset_std_Nm=tendon_offset_std_Nm, seed=noise_seed + 1),
+        sensor_period_s=sensor_period))
+    builder.ExportInput(drives.GetInputPort("hand_state"), "hand_state")
+    # The wheels, already in the plant's actuator order.
+    builder.ExportOutput(drives.GetOutputPort("desired_state"), "desired_state")
     if zero_feedforward:
         zero = builder.AddNamedSystem("hand_zero_feedforward", ConstantVectorSource(np.zeros(model.num_actuators)))
         builder.ExportOutput(zero.get_output_port(), "actuation")
-
-    encoders = builder.AddNamedSystem("hand_encoders", MotorEncoders(
-        p.motor.encoder_counts_per_rev, period_s=servo_params.period_s))
-    potentiometers = builder.AddNamedSystem("hand_potentiometers", JointPotentiometers(
-        model, period_s=servo_params.period_s, resolution_rad=potentiometer_resolution_rad,
-        noise_std_rad=potentiometer_noise_std_rad, seed=noise_seed))
-    tendon = builder.AddNamedSystem("hand_tendon_tension", TendonTension(
-        period_s=servo_params.period_s, resolution_Nm=tendon_resolution_Nm, noise_std_Nm=tendon_noise_std_Nm,
-        offset_std_Nm=tendon_offset_std_Nm, seed=noise_seed + 1))
-    hand_state(potentiometers.GetInputPort("hand_state"))
-    for motor, drive in zip(MOTORS, drives):
-        builder.Connect(drive.GetOutputPort("motor_state"), encoders.GetInputPort(f"motor_state_{motor}"))
-    for finger in FINGERS:
-        builder.Connect(finger_drives[finger].GetOutputPort("joint_torque"),
-                        tendon.GetInputPort(f"joint_torque_{finger}"))
 
     initial_break = p.breakaway.calibration_k * p.breakaway.default_reset_torque_Nm if break_torque_Nm is None \
         else break_torque_Nm
@@ -211,47 +199,30 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
         p.motor.peak_torque_Nm, p.motor.viscous_damping_Nm_s_per_rad, servo_params, break_torque_Nm=initial_break,
         potentiometer_resolution_rad=potentiometer_resolution_rad,
         potentiometer_noise_std_rad=potentiometer_noise_std_rad))
-    builder.Connect(encoders.GetOutputPort("motor_position_measured"), servo.GetInputPort("motor_position_measured"))
-    builder.Connect(tendon.GetOutputPort("tendon_torque_measured"), servo.GetInputPort("tendon_torque_measured"))
-    builder.Connect(potentiometers.GetOutputPort("joint_position_measured"),
-                    servo.GetInputPort("joint_position_measured"))
+    for port_name in ("motor_position_measured", "tendon_torque_measured", "joint_position_measured"):
+        builder.Connect(drives.GetOutputPort(port_name), servo.GetInputPort(port_name))
     # The amplifiers' current reading: the torque each motor is given (a fault spliced
     # after the command, e.g. a weak motor, shows in it).
     builder.Connect(servo.GetOutputPort("torque_commanded"), servo.GetInputPort("motor_torque_measured"))
-    split = builder.AddNamedSystem("hand_motor_torques", Demultiplexer(len(MOTORS)))
-    builder.Connect(servo.GetOutputPort("torque_commanded"), split.get_input_port())
-    for i, drive in enumerate(drives):
-        builder.Connect(split.get_output_port(i), drive.GetInputPort("torque_commanded"))
+    builder.Connect(servo.GetOutputPort("torque_commanded"), drives.GetInputPort("torque_commanded"))
 
-    def gather(name, port_name, systems, sizes):
-        mux = builder.AddNamedSystem(f"hand_{name}", Multiplexer(sizes))
-        for i, system in enumerate(systems):
-            builder.Connect(system.GetOutputPort(port_name), mux.get_input_port(i))
-        return mux.get_output_port()
-
-    finger_list = [finger_drives[f] for f in FINGERS]
     outputs = {
-        "motor_position_measured": encoders.GetOutputPort("motor_position_measured"),
-        "encoder_counts": encoders.GetOutputPort("encoder_counts"),
+        "motor_position_measured": drives.GetOutputPort("motor_position_measured"),
+        "encoder_counts": drives.GetOutputPort("encoder_counts"),
         "motor_velocity_estimated": servo.GetOutputPort("motor_velocity_estimated"),
         "motor_torque_commanded": servo.GetOutputPort("torque_commanded"),
-        "joint_position_measured": potentiometers.GetOutputPort("joint_position_measured"),
-        "joint_torque": gather("joint_torque", "joint_torque", drives, [2] * len(FINGERS) + [1]),
-        "tendon_torque_measured": tendon.GetOutputPort("tendon_torque_measured"),
-        "clutch_state": gather("clutch_state", "clutch_state", finger_list, [1] * len(FINGERS)),
-        "break_torque": gather("break_torque", "break_torque", finger_list, [1] * len(FINGERS)),
-        "slip_memory": gather("slip_memory", "slip_memory", finger_list, [1] * len(FINGERS)),
-        "clutch_state_inferred": servo.GetOutputPort("clutch_state_inferred"),
-        "break_torque_predicted": servo.GetOutputPort("break_torque_predicted"),
     }
+    for port_name in ("joint_position_measured", "joint_torque", "tendon_torque_measured", "clutch_state",
+                      "break_torque", "slip_memory"):
+        outputs[port_name] = drives.GetOutputPort(port_name)
+    for port_name in ("clutch_state_inferred", "break_torque_predicted"):
+        outputs[port_name] = servo.GetOutputPort(port_name)
     for port_name in ("panic_out", "panic_cause", "panic_trip_time_s"):
         outputs[port_name] = servo.GetOutputPort(port_name)
     inputs = {"servo_mode": servo.GetInputPort("mode"), "servo_setpoint": servo.GetInputPort("setpoint")}
     for port_name in ("panic_in", "fault", "panic_reset"):
         inputs[port_name] = servo.GetInputPort(port_name)
-    systems = HandSystems(finger_drives=finger_drives, palm_drive=palm_drive, encoders=encoders,
-                          potentiometers=potentiometers, tendon_tension=tendon, servo=servo, inputs=inputs,
-                          outputs=outputs)
+    systems = HandSystems(drives_and_sensors=drives, servo=servo, inputs=inputs, outputs=outputs)
     if splice is not None:
         systems.spliced = dict(splice(builder, systems))
 
