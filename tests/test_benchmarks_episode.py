@@ -17,6 +17,12 @@ def test_a_tiny_episode_benchmark_writes_a_well_formed_report(tmp_path, capsys):
     assert report["median_realtime_factor"] == run["realtime_factor"] > 0
     assert 50 < report["peak_rss_MB"] == run["peak_rss_MB"], "a Drake process holds tens of MB at least"
     assert report["machine"]["cores"] >= 1 and report["target_realtime_factor"] == 2.0
+    # The physics floor over the same simulated time, at 0.875 ms (the default step: the
+    # reference and the step in use are one measurement).
+    floor, ref = report["physics_floor"], report["physics_floor_reference"]
+    assert floor == ref and floor["time_step_s"] == 0.000875 and floor["wall_per_sim_s"] > 0
+    assert floor["ratio"] == report["median_wall_per_sim_s"] / floor["wall_per_sim_s"]
+    assert "physics floor" in table and "ratio" in table
 
 
 def test_bad_episode_benchmark_arguments_exit_2(capsys):
