@@ -81,7 +81,8 @@ def physics_floor_s_per_s(scenario, duration_s: float) -> dict:
     ``duration_s`` with constant inputs: the arm's actuation and the hand's desired state
     are what the full station applies at t = 0 (the controller's gravity hold and the
     drives' wheel angles), so the arm holds still and the object rests on its support.
-    Returns the wall time per simulated second and the step count."""
+    Returns the wall and CPU (this process's) time per simulated second and the step
+    count."""
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
 
@@ -107,11 +108,11 @@ def physics_floor_s_per_s(scenario, duration_s: float) -> dict:
     p.get_actuation_input_port(physics.hand.model_instance).FixValue(plant_context, hand_feedforward)
     p.get_desired_state_input_port(physics.hand.model_instance).FixValue(plant_context, hand_desired)
     simulator.Initialize()
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     simulator.AdvanceTo(duration_s)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     return {"sim_time_s": duration_s, "wall_time_s": wall, "wall_per_sim_s": wall / duration_s,
-            "steps": round(duration_s / scenario.plant.time_step_s)}
+            "cpu_per_sim_s": cpu / duration_s, "steps": round(duration_s / scenario.plant.time_step_s)}
 
 
 def physics_floors(scenario, duration_s: float) -> dict:

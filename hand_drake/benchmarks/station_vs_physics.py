@@ -8,6 +8,8 @@
   (:func:`~hand_drake.episode.runner.run_episode`: until the program finishes, + 0.1 s, or
   ``--max-sim-time``; Fig. 20 on the can: reset → approach → reach → flex → closure →
   squeeze → lift → hold); with ``--duration S``, only its first S seconds;
+  Wall time and this process's CPU time are both measured (on a shared machine the CPU
+  time is the steadier figure);
 * **physics floor**: the same plant (:func:`~hand_drake.station.builder.add_station_plant`)
   stepped over the same simulated time with constant inputs
   (:func:`~hand_drake.benchmarks.common.physics_floor_s_per_s`), at the reference plant step
@@ -26,33 +28,38 @@ from dataclasses import replace
 
 from hand_drake.benchmarks.common import (benchmark_main, benchmark_parser, format_table, machine, machine_line,
                                           physics_floors, positive)
-from hand_drake.episode.runner import run_episode
 from hand_drake.station.builder import build_station
 from hand_drake.station.scenario import Scenario, load_scenario
 
 TARGET_RATIO = 1.5
 
 
-def station_s_per_s(scenario, duration_s: float) -> dict:
-    """Wall time of the full station simulating its first ``duration_s`` (s per simulated s)."""
+def station_s_per_s(scenario, duration_s: float | None) -> dict:
+    """Wall and CPU time of the full station per simulated second: its first ``duration_s``,
+    or (None) the whole episode, advanced as :func:`~hand_drake.episode.runner.run_episode`
+    advances it (one supervisor period at a time, until the program finishes + 0.1 s or the
+    scenario's ``max_sim_time_s``) without the episode's ground-truth bookkeeping."""
     station = build_station(scenario)
     simulator = station.create_simulator()
     simulator.Initialize()
-    start = time.perf_counter()
-    simulator.AdvanceTo(duration_s)
-    wall = time.perf_counter() - start
-    seq = station.supervisor.sequencer_state(station.supervisor.GetMyContextFromRoot(simulator.get_context()))
-    return {"sim_time_s": duration_s, "wall_time_s": wall, "wall_per_sim_s": wall / duration_s,
-            "primitive_at_end": seq.current_primitive}
-
-
-def station_episode_s_per_s(scenario) -> dict:
-    """Wall time of the whole episode (:func:`run_episode`, build excluded), per simulated s."""
-    report = run_episode(scenario).report
-    return {"sim_time_s": report["sim_time_s"], "wall_time_s": report["wall_time_s"],
-            "wall_per_sim_s": report["wall_time_s"] / report["sim_time_s"],
-            "primitive_at_end": "finished" if report["success"] else report["failure_reason"],
-            "success": report["success"]}
+    supervisor_context = station.supervisor.GetMyContextFromRoot(simulator.get_context())
+    end = scenario.max_sim_time_s if duration_s is None else duration_s
+    period = scenario.rates.supervisor_period_s if duration_s is None else duration_s
+    t, finished_at = 0.0, None
+    start, cpu_start = time.perf_counter(), time.process_time()
+    while t < end - 1e-9:
+        t = min(t + period, end)
+        simulator.AdvanceTo(t)
+        if duration_s is None:
+            if finished_at is None and station.supervisor.sequencer_state(supervisor_context).finished:
+                finished_at = t
+            if finished_at is not None and t >= finished_at + 0.1:
+                break
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+    seq = station.supervisor.sequencer_state(supervisor_context)
+    at_end = seq.current_primitive if duration_s is not None else ("finished" if seq.finished else seq.current_primitive)
+    return {"sim_time_s": t, "wall_time_s": wall, "wall_per_sim_s": wall / t, "cpu_per_sim_s": cpu / t,
+            "primitive_at_end": at_end}
 
 
 def run_benchmark(duration_s: float | None = None, repeat: int = 3, scenario=None) -> dict:
@@ -60,17 +67,19 @@ def run_benchmark(duration_s: float | None = None, repeat: int = 3, scenario=Non
     scenario = scenario or Scenario()
     stations, floors = [], []
     for _ in range(repeat):
-        run = station_episode_s_per_s(scenario) if duration_s is None else station_s_per_s(scenario, duration_s)
+        run = station_s_per_s(scenario, duration_s)
         stations.append(run)
         floors.append(physics_floors(scenario, run["sim_time_s"]))
     station = statistics.median(r["wall_per_sim_s"] for r in stations)
+    station_cpu = statistics.median(r["cpu_per_sim_s"] for r in stations)
 
     def floor_of(key):
         runs = [f[key] for f in floors]
         median = statistics.median(r["wall_per_sim_s"] for r in runs)
+        cpu = statistics.median(r["cpu_per_sim_s"] for r in runs)
         return {"time_step_s": runs[-1]["time_step_s"], "wall_per_sim_s": median, "realtime_factor": 1.0 / median,
                 "runs_wall_per_sim_s": [r["wall_per_sim_s"] for r in runs], "steps": runs[-1]["steps"],
-                "ratio": station / median}
+                "ratio": station / median, "cpu_per_sim_s": cpu, "cpu_ratio": station_cpu / cpu}
 
     reference, in_use = floor_of("reference"), floor_of("in_use")
     return {
@@ -80,7 +89,7 @@ def run_benchmark(duration_s: float | None = None, repeat: int = 3, scenario=Non
         "sim_time_s": statistics.median(r["sim_time_s"] for r in stations),
         "repeat": repeat,
         "plant_time_step_s": scenario.plant.time_step_s,
-        "station": {"wall_per_sim_s": station, "realtime_factor": 1.0 / station,
+        "station": {"wall_per_sim_s": station, "realtime_factor": 1.0 / station, "cpu_per_sim_s": station_cpu,
                     "runs_wall_per_sim_s": [r["wall_per_sim_s"] for r in stations],
                     "runs_sim_time_s": [r["sim_time_s"] for r in stations],
                     "primitive_at_end": stations[-1]["primitive_at_end"]},
@@ -98,15 +107,20 @@ def format_report(report: dict) -> str:
     def ms(step):
         return f"{step * 1e3:g} ms"
 
-    rows = [("full station", f"{s['wall_per_sim_s']:.3f}", f"{s['realtime_factor']:.2f}×", "")]
+    rows = [("full station", f"{s['wall_per_sim_s']:.3f}", f"{s['realtime_factor']:.2f}×", "",
+             f"{s['cpu_per_sim_s']:.3f}", "")]
+
+    def floor_row(floor, label):
+        return (f"plant, constant inputs, {ms(floor['time_step_s'])} ({label})", f"{floor['wall_per_sim_s']:.3f}",
+                f"{floor['realtime_factor']:.2f}×", f"{floor['ratio']:.2f}", f"{floor['cpu_per_sim_s']:.3f}",
+                f"{floor['cpu_ratio']:.2f}")
+
     if ref["time_step_s"] != f["time_step_s"]:
-        rows.append((f"plant, constant inputs, {ms(ref['time_step_s'])} (reference)", f"{ref['wall_per_sim_s']:.3f}",
-                     f"{ref['realtime_factor']:.2f}×", f"{ref['ratio']:.2f}"))
-    label = "reference and in use" if ref["time_step_s"] == f["time_step_s"] else "in use"
-    rows.append((f"plant, constant inputs, {ms(f['time_step_s'])} ({label})", f"{f['wall_per_sim_s']:.3f}",
-                 f"{f['realtime_factor']:.2f}×", f"{f['ratio']:.2f}"))
+        rows.append(floor_row(ref, "reference"))
+    rows.append(floor_row(f, "reference and in use" if ref["time_step_s"] == f["time_step_s"] else "in use"))
     what = "the whole episode" if report["whole_episode"] else "the first"
-    lines = [format_table(("what", "wall s per sim s", "real time", "station / this"), rows),
+    lines = [format_table(("what", "wall s per sim s", "real time", "station / this", "CPU s per sim s",
+                           "station / this (CPU)"), rows),
              f"ratio station / physics at {ms(ref['time_step_s'])}: {report['ratio_to_reference']:.2f} (target ≤ "
              f"{report['target_ratio']:g}); {what} {report['sim_time_s']:g} s simulated, median of "
              f"{report['repeat']}, plant step in use {ms(report['plant_time_step_s'])}; the program was in "
