@@ -13,7 +13,9 @@ system), and each has a system of its own here, which samples its signal every
   they stand for.
 * :class:`JointPotentiometers` — the seven joint angles; an optional resolution (the
   reading is rounded to it) and white noise (Gaussian, seeded, drawn from the sample index
-  so that a cloned context reads the same), both off by default.
+  so that a cloned context reads the same: :class:`~hand_drake.hand.seeded_noise.SeededNormal`
+  gives numpy's ``default_rng([seed, index])`` draws without a generator per sample), both
+  off by default.
 * :class:`TendonTension` — the torque about each finger's joint 2 (the strain-gauged beam
   under the joint-2 tendon pulley, App. C): the drive's measured worm torque τ2, with the
   same optional resolution and noise, and an optional zero offset per finger (drawn once
@@ -32,6 +34,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
+from hand_drake.hand.seeded_noise import SeededNormal
 from hand_drake.params.upenn_hand import FINGERS, MOTORS
 
 # Joint order of the potentiometer vector (and of ``hand.joint_position_measured``).
@@ -53,6 +56,8 @@ class _Imperfection:
         self.resolution = require_finite_in_range(f"{name} resolution", resolution, 0.0, None, unit=unit)
         self.noise_std = require_finite_in_range(f"{name} noise standard deviation", noise_std, 0.0, None, unit=unit)
         self.seed = int(seed)
+        # The draws of default_rng([seed, sample index]), without a generator per sample.
+        self._noise = SeededNormal(self.seed)
 
     @property
     def active(self) -> bool:
@@ -60,8 +65,7 @@ class _Imperfection:
 
     def apply(self, values, sample_index):
         if self.noise_std > 0.0:
-            values = values + np.random.default_rng([self.seed, sample_index]).normal(0.0, self.noise_std,
-                                                                                        values.size)
+            values = values + self._noise.normal(sample_index, self.noise_std, values.size)
         if self.resolution > 0.0:
             values = np.round(values / self.resolution) * self.resolution
         return values
