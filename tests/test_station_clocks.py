@@ -82,8 +82,9 @@ def test_the_built_station_ticks_each_machine_on_its_clock_and_buffers_the_comma
     assert c == station_clocks(station.scenario.rates, seed)
     tick = {name: (getattr(c, name).tick_period_s, getattr(c, name).offset_s) for name in CLOCKS}
     hs = station.hand_systems
-    for sensor in (hs.encoders, hs.potentiometers, hs.tendon_tension):
-        assert _periodic(sensor) == tick["hand_sensors"], sensor.get_name()
+    # The primary sensors sample inside the hand's drives-and-sensors system, whose other
+    # periodic event is the drives' (tests/test_station_multirate.py times both events).
+    assert hs.drives_and_sensors.sensor_clock == c.hand_sensors
     assert _periodic(hs.servo) == tick["hand_servo"]
     assert _periodic(station.puma_controller) == tick["puma_controller"]
     assert station.supervisor.clock == c.supervisor

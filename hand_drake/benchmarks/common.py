@@ -13,10 +13,15 @@ import platform
 import resource
 import sys
 import time
+from dataclasses import replace
 
 from hand_drake.errors import InputError
 from hand_drake.io import check_output_path, write_json_report
+from hand_drake.params.rates import Rates
 from hand_drake.station.builder import add_station_plant, build_station
+
+#: The plant step the targets are stated against (the thesis station's, 0.875 ms).
+REFERENCE_PLANT_STEP_S = Rates().plant_time_step_s
 
 
 def cpu_model() -> str:
@@ -76,7 +81,8 @@ def physics_floor_s_per_s(scenario, duration_s: float) -> dict:
     ``duration_s`` with constant inputs: the arm's actuation and the hand's desired state
     are what the full station applies at t = 0 (the controller's gravity hold and the
     drives' wheel angles), so the arm holds still and the object rests on its support.
-    Returns the wall time per simulated second and the step count."""
+    Returns the wall and CPU (this process's) time per simulated second and the step
+    count."""
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
 
@@ -102,11 +108,26 @@ def physics_floor_s_per_s(scenario, duration_s: float) -> dict:
     p.get_actuation_input_port(physics.hand.model_instance).FixValue(plant_context, hand_feedforward)
     p.get_desired_state_input_port(physics.hand.model_instance).FixValue(plant_context, hand_desired)
     simulator.Initialize()
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     simulator.AdvanceTo(duration_s)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     return {"sim_time_s": duration_s, "wall_time_s": wall, "wall_per_sim_s": wall / duration_s,
-            "steps": round(duration_s / scenario.plant.time_step_s)}
+            "cpu_per_sim_s": cpu / duration_s, "steps": round(duration_s / scenario.plant.time_step_s)}
+
+
+def physics_floors(scenario, duration_s: float) -> dict:
+    """The physics floor (:func:`physics_floor_s_per_s`) over ``duration_s`` at the
+    reference plant step (0.875 ms) and at ``scenario``'s own step, measured one after the
+    other: {"reference": ..., "in_use": ...}, each with its ``time_step_s``. When the
+    scenario's step is the reference, the two are one measurement."""
+    step = scenario.plant.time_step_s
+    floors = {}
+    if step != REFERENCE_PLANT_STEP_S:
+        reference = replace(scenario, plant=replace(scenario.plant, time_step_s=REFERENCE_PLANT_STEP_S))
+        floors["reference"] = dict(physics_floor_s_per_s(reference, duration_s), time_step_s=REFERENCE_PLANT_STEP_S)
+    floors["in_use"] = dict(physics_floor_s_per_s(scenario, duration_s), time_step_s=step)
+    floors.setdefault("reference", floors["in_use"])
+    return floors
 
 
 def positive(name: str, value, *, integer: bool = False):
