@@ -6,7 +6,10 @@ Markdown row per episode (result, attempts, lift, slip relative to the palm, τ_
 largest contact force, simulated time). Takes about a minute of simulated time:
 
     python examples/13_mode_table.py
+    python examples/13_mode_table.py --encoder-noise-counts 2   # the same with encoder noise
 """
+
+import argparse
 
 from hand_drake.episode.runner import run_episode
 from hand_drake.station.scenario import Scenario, with_overrides
@@ -15,11 +18,13 @@ HEADER = ("| mode | object | result | attempts | lift (cm) | slip rel. palm (mm)
           "largest contact force (N) | simulated s |\n|---|---|---|---|---|---|---|---|---|")
 
 
-def scenarios() -> list:
-    """(mode, scenario) per row: each mode's default object, then the egg and the hammer."""
-    rows = [(mode, with_overrides(Scenario(), hand={"mode": mode}))
+def scenarios(encoder_noise_counts: float = 0.0) -> list:
+    """(mode, scenario) per row: each mode's default object, then the egg and the hammer,
+    with ``encoder_noise_counts`` (σ, counts) of noise on every motor encoder reading."""
+    base = with_overrides(Scenario(), faults={"encoder_noise_counts": encoder_noise_counts})
+    rows = [(mode, with_overrides(base, hand={"mode": mode}))
             for mode in ("cylindrical", "spherical", "tip", "hook", "pinch")]
-    return rows + [("spherical", with_overrides(Scenario(), object={"name": name})) for name in ("egg", "hammer")]
+    return rows + [("spherical", with_overrides(base, object={"name": name})) for name in ("egg", "hammer")]
 
 
 def table_row(mode: str, report: dict) -> str:
@@ -32,9 +37,13 @@ def table_row(mode: str, report: dict) -> str:
 
 
 def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--encoder-noise-counts", type=float, default=0.0, metavar="N",
+                        help="σ of the motor encoders' reading noise, counts (default 0)")
+    args = parser.parse_args()
     print(HEADER)
     ok = True
-    for mode, scenario in scenarios():
+    for mode, scenario in scenarios(args.encoder_noise_counts):
         report = run_episode(scenario).report
         print(table_row(mode, report), flush=True)
         ok = ok and report["success"]

@@ -145,3 +145,24 @@ def test_bad_servo_commands_raise_input_errors():
         Simulator(servo, context).AdvanceTo(S.period_s)
     with pytest.raises(InputError, match="servo peak torque"):
         HandServo(-1.0, 1e-5)
+
+
+def test_force_mode_closing_freely_approaches_its_speed_limit_smoothly():
+    """A finger closing freely in force mode (a fingertip flex before contact) is governed
+    to the force loop's speed limit by a velocity-loop torque, not by a brake that acts only
+    above the limit: the command does not switch period by period between the full force
+    command and the brake (which, with a noisy speed estimate, jolts a light clutch — the
+    egg's 0.25 N·m — away before contact), and the clutch stays engaged."""
+    bench = HandBench(mode="tip", break_torque_Nm=0.25)
+    thumb_command(bench, FORCE, 0.3)
+    rows = run(bench, 0.15)
+    governed = (1.0 - S.governor_margin) * S.force_max_speed_rad_per_s
+    cruising = [r for r in rows if r["t"] > 0.05]
+    speeds = [r["speed"] for r in cruising]
+    assert max(speeds) <= 1.02 * S.force_max_speed_rad_per_s
+    assert min(speeds) >= 0.8 * governed, "it cruises near the limit"
+    torques = [r["torque"][0] for r in cruising]
+    feedforward = (0.25 / S.joint1_ratio + 0.3 / S.joint2_ratio) / S.worm_efficiency
+    steps = np.abs(np.diff(torques))
+    assert np.max(steps) < 0.1 * feedforward, "no switching between the force command and a brake"
+    assert bench.output("hand.clutch_state")[0] == 0, "joint 1 still follows the motor"

@@ -365,7 +365,7 @@ class HandServo(LeafSystem):
                 proportional = p.force_kp * error
                 integral = max(-self._peak - feedforward - proportional,
                                min(self._peak - feedforward - proportional, integral + p.force_ki * T * error))
-                tau = self._govern(feedforward + proportional + integral, speed, p.force_max_speed_rad_per_s)
+                tau = self._govern_force(feedforward + proportional + integral, speed)
             else:
                 if mode == _VELOCITY:
                     target = setpoint
@@ -452,6 +452,20 @@ class HandServo(LeafSystem):
             discrete_state.set_value(self._clutch_inferred, inferred)
         if reset_memo != before[2]:
             discrete_state.set_value(self._reset_memo, reset_memo)
+
+    def _govern_force(self, tau, speed):
+        """The force loop's speed limit: above half the governed speed the command may not
+        exceed a velocity loop's torque for the governed speed, b·v + Kv·(v − ω̂). (A brake
+        that acts only above the limit leaves a finger closing freely switching each period
+        between the full force command and the brake; a noisy ω̂ dipping under the limit
+        lets the full command through more often, whose jolts break a light clutch away
+        before contact: the egg's 0.25 N·m with two counts of encoder noise.)"""
+        p = self._p
+        governed = (1.0 - p.governor_margin) * p.force_max_speed_rad_per_s
+        if abs(speed) > 0.5 * governed:
+            cap = self._b * governed + p.velocity_kv * (governed - abs(speed))
+            tau = min(tau, cap) if speed > 0.0 else max(tau, -cap)
+        return tau
 
     def _govern(self, tau, speed, limit):
         """Near ``limit`` the command may not push faster: it brakes in proportion to the
