@@ -73,6 +73,8 @@ def test_mode_table_example_runs_each_modes_default_then_the_egg_and_the_hammer(
     assert [mode for mode, _ in rows] == ["cylindrical", "spherical", "tip", "hook", "pinch", "spherical", "spherical"]
     assert [s.object.name for _, s in rows] == [None] * 5 + ["egg", "hammer"]
     assert all(s.seed == Scenario().seed for _, s in rows)
+    assert all(s.faults.encoder_noise_counts == 0.0 for _, s in rows)
+    assert all(s.faults.encoder_noise_counts == 2.0 for _, s in module.scenarios(2.0))
     report = {"object": "egg", "success": True, "failure_reason": "", "attempts": 1, "lift_height_m": 0.12,
               "object_slip_m": 2.3e-4, "break_torque": 0.25, "max_contact_force_N": 9.2, "crush_force_limit_N": 25.0,
               "sim_time_s": 8.5}

@@ -175,3 +175,15 @@ def test_the_default_grasp_holds_with_encoder_noise_and_the_default_sensors(coun
     assert r["lift_height_m"] >= LIFT_REQUIRED_M
     assert r["object_slip_m"] < SLIP_LIMIT_M
     assert r["closure"]["stable"]
+
+
+def test_the_egg_holds_uncrushed_with_two_counts_of_encoder_noise():
+    """Issue 12: the fingertip grip on the egg (τ_break 0.25 N·m) under two counts (σ) of
+    encoder noise. It failed while the force loop's speed limit was a brake above the
+    limit: the noisy speed let jolts through that broke the light clutch away before contact."""
+    scenario = with_overrides(Scenario(), object={"name": "egg"}, faults={"encoder_noise_counts": 2.0})
+    r = run_episode(scenario).report
+    assert r["success"], r["failure_reason"]
+    assert r["lift_height_m"] >= LIFT_REQUIRED_M
+    assert r["object_slip_m"] < SLIP_LIMIT_M
+    assert 0.0 < r["max_contact_force_N"] < r["crush_force_limit_N"]
