@@ -56,7 +56,7 @@ def observe(t: float = 0.0, **readings) -> Observation:
     readings.setdefault("arm_q", q)
     readings.setdefault("X_AH", palm_pose(q))
     for name, value in list(readings.items()):
-        if isinstance(value, (list, tuple)):
+        if isinstance(value, (list, tuple)) and name not in ("link_contacts_H", "unsensed_contacts_H"):
             readings[name] = np.asarray(value)
     return Observation(time_s=t, **readings)
 

@@ -144,6 +144,29 @@ def test_a_fingertip_flex_fails_when_the_fingertips_do_not_touch():
     assert outcome.detail == "the fingertip of finger_a did not touch: the object is too big or too near the palm"
 
 
+def _tip_readings(p_a_H, p_b_H):
+    """Fingertip contacts of finger_a and finger_b sensed at these points (H, m)."""
+    normal = np.array([0.0, 1.0, 0.0])
+    return [[[], []], [[], [(np.asarray(p_a_H), normal)]], [[], [(np.asarray(p_b_H), -normal)]]]
+
+
+def test_a_fingertip_flex_ends_the_program_when_the_fingertips_meet_each_other():
+    """Both tips sense contact at one place: they touch each other, nothing is between them
+    (the object fell from its stand); turning the approach about the same centre cannot
+    help, so the program ends at once instead of groping until its time limit."""
+    run = _flex("tip")
+    tips = dict(link2_contact=[False, True, True], motor_angle=[0, 60.0, 60.0, 0],
+                link_contacts_H=_tip_readings([0.0, 0.001, 0.1], [0.0, -0.001, 0.1]))
+    outcome = run.step(observe(0.028, **tips))
+    assert not outcome.success and outcome.ends_program
+    assert outcome.detail == ("the fingertips of finger_a and finger_b met each other: there is no object where the "
+                              "estimate puts it")
+    # Tips 2 cm apart hold something between them: the flex goes on.
+    run = _flex("tip")
+    apart = dict(tips, link_contacts_H=_tip_readings([0.0, 0.01, 0.1], [0.0, -0.01, 0.1]))
+    assert run.step(observe(0.028, **apart)) is None
+
+
 def test_the_hook_flex_leaves_the_fingers_as_they_are_and_checks_the_handle_rests_on_them():
     setup = make_setup("hook")
     run = Run("flex", setup=setup)

@@ -153,11 +153,39 @@ class FingertipFlex(FingersFlex):
     def closing_command(self, setup):
         return MotorCommand("force", setup.flex_tendon_torque_Nm)
 
+    def step(self, seq, setup, memory, obs, s):
+        met = _fingertips_meeting(setup, obs)
+        if met:
+            # Another approach angle turns the hand about the same centre: nothing to grope for.
+            names = " and ".join(FINGERS[i] for i in met)
+            return Outcome(False, f"the fingertips of {names} met each other: there is no object where the "
+                                  "estimate puts it", ends_program=True)
+        return super().step(seq, setup, memory, obs, s)
+
     def close(self, i, finger, speed, seq, setup, obs, s):
         if obs.motor_angle[i] - finger.motor_start_rad > setup.settings.flex_moving_motor_rad:
             finger.moved = True
         if finger.moved:
             finger.stalled_ticks = _stall_count(finger.stalled_ticks, speed, setup)
+
+
+# Choice: two fingertips whose sensed contacts are closer than this (m) touch each other:
+# an object between them is at least as thick (the catalogue's smallest is 2 cm).
+FINGERTIPS_MEET_M = 0.005
+
+
+def _fingertips_meeting(setup, obs) -> tuple:
+    """Two flexing fingers whose fingertip arrays sense contact at (nearly) one place, or ()."""
+    tips = {}
+    for i, use in enumerate(setup.behaviour.flex_fingers):
+        readings = obs.link_contacts_H[i][1]
+        if use and readings:
+            tips[i] = np.mean([r[0] for r in readings], axis=0)
+    for i in tips:
+        for j in tips:
+            if i < j and np.linalg.norm(tips[i] - tips[j]) < FINGERTIPS_MEET_M:
+                return i, j
+    return ()
 
 
 class HookFlex:
