@@ -6,8 +6,9 @@ seconds while every tick of the PUMA controller is recorded: its time, its input
 (measured state, the ArmCommand, the optional panic inputs), its discrete state before
 and after, and the wall time of its update callback (``time.perf_counter``) as the
 station ran it. Each recorded tick is then replayed ``--repeat`` times on a context of its
-own (state and inputs set back, the update callback timed again); the fastest repeat of
-each tick counts, which takes out most of the noise of a shared machine. The table gives
+own (state and inputs set back, the update callback timed again), all ticks in their
+recorded order, ``--repeat`` passes; the fastest pass of each tick counts, which takes
+out most of the noise of a shared machine. The table gives
 the median, 90th percentile and largest µs per tick, as run and as replayed, per motion
 phase after the tick:
 
@@ -101,25 +102,28 @@ def record(scenario, duration_s: float):
 
 
 def replay(controller, ticks, repeat: int):
-    """(fastest seconds per tick, whether every replay reproduced the recorded state)."""
+    """(fastest seconds per tick, whether every replay reproduced the recorded state).
+
+    The ticks are replayed in their recorded order ``repeat`` times over (not each tick
+    ``repeat`` times in a row), so that what the controller keeps between ticks (its last
+    line, the last point of it) is what the station's previous tick left, never the same
+    tick's own result."""
     context = controller.CreateDefaultContext()
-    seconds, identical = [], True
-    for tick in ticks:
-        context.SetTime(tick.time_s)
-        for i, value in enumerate(tick.inputs):
-            if value is not None:
-                port = controller.get_input_port(i)
-                port.FixValue(context, AbstractValue.Make(value) if port.get_name() == "arm_command" else value)
-        best = float("inf")
-        for _ in range(repeat):
+    seconds, identical = [float("inf")] * len(ticks), True
+    for _ in range(repeat):
+        for k, tick in enumerate(ticks):
+            context.SetTime(tick.time_s)
+            for i, value in enumerate(tick.inputs):
+                if value is not None:
+                    port = controller.get_input_port(i)
+                    port.FixValue(context, AbstractValue.Make(value) if port.get_name() == "arm_command" else value)
             for i, value in enumerate(tick.before):
                 context.get_mutable_discrete_state(i).SetFromVector(value)
             state = context.get_discrete_state().Clone()
             start = time.perf_counter()
             controller._update(context, state)
-            best = min(best, time.perf_counter() - start)
+            seconds[k] = min(seconds[k], time.perf_counter() - start)
             identical = identical and all(np.array_equal(a, b) for a, b in zip(_groups(state), tick.after))
-        seconds.append(best)
     return seconds, identical
 
 

@@ -37,12 +37,16 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.linalg import _umath_linalg
 
 from hand_drake.control.trajectories import MotionLimits
 from hand_drake.errors import InputError
 from hand_drake.params.puma560 import PUMA560
 from hand_drake.puma.kinematics import UnreachablePoseError, solve_nearest_valid, tool_jacobians
 from hand_drake.transforms import rigid_transform_matrix
+
+# The LAPACK solve behind numpy.linalg.solve of a matrix and one right-hand side.
+_solve = _umath_linalg.solve1
 
 # Choice: scan step along the line (m).
 REACH_SCAN_STEP_M = 5e-3
@@ -87,6 +91,13 @@ class CartesianLine:
     def X_AE(self, s_m: float) -> np.ndarray:
         return self.X_AT(s_m) @ self._X_TE
 
+    def _X_AE_fast(self, s_m: float) -> np.ndarray:
+        """:meth:`X_AE` for a float ``s_m``: X_AT(s) built from one list (the translation
+        p + s·d in floats, as numpy's element-wise product and sum), then the same product."""
+        (r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2, *bottom), (d0, d1, d2) = self._start_entries
+        return np.array((r00, r01, r02, p0 + s_m * d0, r10, r11, r12, p1 + s_m * d1, r20, r21, r22, p2 + s_m * d2,
+                         *bottom)).reshape(4, 4) @ self._X_TE
+
     # What every point of the line shares, computed on first use (the controller keeps
     # one line for many updates).
     @cached_property
@@ -100,6 +111,18 @@ class CartesianLine:
         transform wherever X_AE(0) is and s is finite."""
         rigid_transform_matrix(self.X_AE(0.0), "X_AE")
         return rigid_transform_matrix(self.X_ET, "X_ET")
+
+    @cached_property
+    def _start_entries(self) -> tuple:
+        """(the 16 entries of X_AT_start row by row, direction_A) as floats."""
+        return (np.asarray(self.X_AT_start, dtype=float).ravel().tolist(),
+                np.asarray(self.direction_A, dtype=float).tolist())
+
+    @cached_property
+    def _followable_memo(self) -> list:
+        """[key, result] of the last :meth:`followable` call (a line held at rest asks
+        for the same point every period)."""
+        return [None, None]
 
     @cached_property
     def _twist(self) -> np.ndarray:
@@ -122,7 +145,7 @@ class CartesianLine:
         if reference.shape != (6,) or not all(map(math.isfinite, reference.tolist())) or not math.isfinite(s_m):
             raise InputError(f"q_near must be 6 finite angles (rad) and s_m finite, got {reference.tolist()}, {s_m}")
         try:
-            q = solve_nearest_valid(self.X_AE(s_m), reference, PUMA560).q
+            q = solve_nearest_valid(self._X_AE_fast(s_m), reference, PUMA560).q
         except UnreachablePoseError:
             return None
         if any(x < lower or x > upper for x, (lower, upper, _, _) in zip(q, self._limits)):
@@ -135,23 +158,22 @@ class CartesianLine:
         (‖q'‖∞ > MAX_JOINT_RATE_PER_LINE_RATE) or where the line's limits would ask more
         than the joint speed and acceleration limits (module docstring)."""
         X_ET = self._checked_X_ET
-        q = np.asarray(q, dtype=float)
-        J = tool_jacobians(q.reshape(1, 6), X_ET)[0]
-        try:
-            dq = np.linalg.solve(J, self._twist)
-        except np.linalg.LinAlgError:
-            return None
+        q_list = np.asarray(q, dtype=float).reshape(6).tolist()
+        J = tool_jacobians([q_list], X_ET)[0]
+        # numpy.linalg.solve's own LAPACK call, without its checks and wrapping (the same
+        # bits); a singular J gives NaN here where solve raises LinAlgError.
+        with np.errstate(all="ignore"):
+            dq = _solve(J, self._twist, signature="dd->d")
         rates = dq.tolist()
         largest = max(abs(x) for x in rates)  # NaN never compares larger: checked first
         if not all(math.isfinite(x) for x in rates) or largest > MAX_JOINT_RATE_PER_LINE_RATE:
             return None
         # Element-wise in floats, as numpy's q ± h·q' would be.
         h = _JACOBIAN_DIFFERENCE_RAD / max(largest, 1e-12)
-        q_list = q.tolist()
         J_plus, J_minus = tool_jacobians([[x + h * r for x, r in zip(q_list, rates)],
                                           [x - h * r for x, r in zip(q_list, rates)]], X_ET)
         dJ_ds = (J_plus - J_minus) / (2.0 * h)
-        ddq = -np.linalg.solve(J, dJ_ds @ dq)
+        ddq = -_solve(J, dJ_ds @ dq, signature="dd->d")  # J is not singular: dq is finite
         v, a = self.line_speed_m_per_s, self.line_acceleration_m_per_s2
         for rate, curvature, (_, _, max_velocity, max_acceleration) in zip(rates, ddq.tolist(), self._limits):
             if abs(rate) * v > max_velocity or abs(rate) * a + abs(curvature) * v**2 > max_acceleration:
@@ -168,6 +190,18 @@ class CartesianLine:
         if rates is None:
             return None
         return (q, *rates)
+
+    def _followable_memoized(self, s_m: float, q_previous) -> tuple | None:
+        """:meth:`followable`, and the last result again (copies) when ``s_m`` and
+        ``q_previous`` are the same floats as last time."""
+        q_previous = np.asarray(q_previous, dtype=float)
+        key = (s_m, math.copysign(1.0, s_m), q_previous.shape, q_previous.tobytes())
+        memo = self._followable_memo
+        if memo[0] != key:
+            memo[1] = self.followable(s_m, q_previous)
+            memo[0] = key
+        point = memo[1]
+        return None if point is None else tuple(x.copy() for x in point)
 
 
 @dataclass(frozen=True)
@@ -224,7 +258,7 @@ def start_reach(line: CartesianLine, q_near) -> LineReach | None:
 def joint_reference(line: CartesianLine, s_m: float, s_dot: float, s_ddot: float, q_near):
     """(q, q̇, q̈) of the line's reference state (s, ṡ, s̈), the IK branch nearest
     ``q_near``; None where the point is not followable."""
-    point = line.followable(s_m, q_near)
+    point = line._followable_memoized(s_m, q_near)
     if point is None:
         return None
     q, dq, ddq = point

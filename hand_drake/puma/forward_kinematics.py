@@ -95,26 +95,29 @@ def tool_jacobians(qs, X_ET: np.ndarray, params: Puma560Params = PUMA560) -> np.
     rows = qs.tolist() if isinstance(qs, np.ndarray) else qs
     n = len(rows)
     entries = []
+    cos, sin = math.cos, math.sin
     for joint, (d, a, ca, sa) in enumerate(dh_rows(params)):
-        for theta in [row[joint] for row in rows]:
-            ct, st = math.cos(theta), math.sin(theta)
+        for row in rows:
+            theta = row[joint]
+            ct, st = cos(theta), sin(theta)
             entries += (ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0.0, sa, ca, d, 0.0, 0.0, 0.0, 1.0)
     T = np.array(entries).reshape(6, n, 4, 4)
     # poses[i]: X_A{i} of the n configurations, DH frames 0..6.
     poses = np.empty((7, n, 4, 4))
-    poses[0] = np.eye(4)
+    poses[0] = _EYE4
+    matmul = np.matmul
     for i in range(6):
-        np.matmul(poses[i], T[i], out=poses[i + 1])
+        matmul(poses[i], T[i], out=poses[i + 1])
     p_AT = (poses[6] @ _flange_offset(params) @ X_ET)[:, :3, 3].tolist()
-    frames = poses[:6, :, :3].tolist()  # [frame][configuration][row][column]
+    # z and origin of DH frames 0..5: [configuration][frame][z0, z1, z2, o0, o1, o2].
+    axes = poses[:6, :, :3, 2:].transpose(1, 0, 3, 2).reshape(n, 6, 6).tolist()
     J = []
-    for k in range(n):
+    for (p0, p1, p2), frames in zip(p_AT, axes):
         columns = []
-        for i in range(6):
+        for z0, z1, z2, o0, o1, o2 in frames:
             # Joint i+1 turns about z of DH frame i, through its origin o:
             # ω = z, v = z × (p_AT − o), in floats (as element-wise numpy would).
-            (_, _, z0, o0), (_, _, z1, o1), (_, _, z2, o2) = frames[i][k]
-            r0, r1, r2 = p_AT[k][0] - o0, p_AT[k][1] - o1, p_AT[k][2] - o2
+            r0, r1, r2 = p0 - o0, p1 - o1, p2 - o2
             columns.append((z0, z1, z2, z1 * r2 - z2 * r1, z2 * r0 - z0 * r2, z0 * r1 - z1 * r0))
         J.append(list(zip(*columns)))  # rows
     return np.array(J)

@@ -250,12 +250,13 @@ def solve_nearest_valid(X_AE: np.ndarray, reference: np.ndarray, params: Puma560
             difference = np.array(q) - reference
             distance = math.sqrt(difference.dot(difference))
             best_distance = min(best_distance, distance)
-            candidates.append((distance, 2 * order + branch,
-                               IkSolution(tuple(q), shoulder, elbow, wrist, True, singular)))
+            candidates.append((distance, 2 * order + branch, q, shoulder, elbow, wrist, singular))
     if not candidates:
         raise UnreachablePoseError("no inverse-kinematics solution lies within the joint limits")
-    # The nearest, the first of equals in the order inverse_kinematics lists them.
-    return min(candidates, key=lambda c: (c[0], c[1]))[2]
+    # The nearest, the first of equals in the order inverse_kinematics lists them (the
+    # orders differ, so the tuples compare on those two alone).
+    _, _, q, shoulder, elbow, wrist, singular = min(candidates)
+    return IkSolution(tuple(q), shoulder, elbow, wrist, True, singular)
 
 
 # A branch is dropped when its partial distance exceeds the best full one by this factor.
@@ -318,6 +319,10 @@ def _fit_to_limits(q: np.ndarray, params: Puma560Params, reference: np.ndarray):
 def _fit_angle(value: float, target: float, lower: float, upper: float) -> float | None:
     """``value`` shifted by the multiple of 2π that brings it into [lower, upper] nearest
     ``target`` (rad); None when no shift does."""
+    if lower <= value <= upper and abs(value - target) < _NO_SHIFT_RAD:
+        # The unshifted value is in range and nearer the target than any shift by 2π can
+        # be: what the search below returns (value + 2π·0, clamped: the same float).
+        return value + 0.0
     k_low = math.ceil((lower - value) / _TWO_PI - 1e-12)
     k_high = math.floor((upper - value) / _TWO_PI + 1e-12)
     best = None
@@ -329,6 +334,9 @@ def _fit_angle(value: float, target: float, lower: float, upper: float) -> float
 
 
 _TWO_PI = 2.0 * math.pi
+# Below π (by far more than any round-off): an in-range angle this near its target is
+# nearer than any of its 2π shifts.
+_NO_SHIFT_RAD = 3.0
 
 
 def _joint_limits(params: Puma560Params) -> tuple:
