@@ -133,7 +133,7 @@ class PanicLatch:
         rising = reset_value > 0.5 >= self.reset_input
         if rising:
             latch = PanicLatch(reset_input=reset_value)
-        elif _same_float(reset_value, self.reset_input):
+        elif same_float(reset_value, self.reset_input):
             latch = self  # unchanged (the usual case, every update; the latch is immutable)
         else:
             latch = replace(self, reset_input=reset_value)
@@ -148,7 +148,7 @@ class PanicLatch:
         return latch
 
 
-def _same_float(a: float, b: float) -> bool:
+def same_float(a: float, b: float) -> bool:
     """a and b are the same float, zeros of either sign told apart."""
     return a == b and math.copysign(1.0, a) == math.copysign(1.0, b)
 

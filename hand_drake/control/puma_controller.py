@@ -57,7 +57,7 @@ from hand_drake.control import puma_controller_memory as mem
 from hand_drake.control.arm_command import (DEFAULT_LINE_MAX_ACCELERATION_M_PER_S2, DEFAULT_LINE_MAX_JERK_M_PER_S3,
                                             DEFAULT_LINE_MAX_SPEED_M_PER_S, ArmCommand)
 from hand_drake.control.arm_panic import arm_stop_time_bound_s, arm_trip_cause
-from hand_drake.control.panic import PanicCause, PanicLatch
+from hand_drake.control.panic import PanicCause, PanicLatch, same_float
 from hand_drake.control.puma_controller_params import NUM_JOINTS, PumaControllerParams, line_limit_margin_rad
 from hand_drake.control.puma_reference import MotionPhase, PumaReference
 from hand_drake.control.trajectories import KinematicState
@@ -163,6 +163,7 @@ class PumaController(LeafSystem):
         sizes = {"torque": NUM_JOINTS, **{name: part.stop - part.start for name, part in mem.MIRRORED_OUTPUTS.items()}}
         self._groups = {group: self.DeclareDiscreteState(sizes[group]) for _, group in _OUTPUT_GROUPS}
         self._memory = self.DeclareDiscreteState(mem.SIZE)
+        self._memory_index, self._torque_index = int(self._memory), int(self._groups["torque"])
         self._mirrors = tuple((int(self._groups[name]), part) for name, part in mem.MIRRORED_OUTPUTS.items())
         for port, group in _OUTPUT_GROUPS:
             self.DeclareStateOutputPort(port, self._groups[group])
@@ -188,7 +189,7 @@ class PumaController(LeafSystem):
 
     def _update(self, context, discrete_state):
         q, v = self._measured(context)
-        m0 = discrete_state.get_value(int(self._memory)).copy()
+        m0 = discrete_state.get_value(self._memory_index).copy()
         m = m0.copy()
         previous = KinematicState(m[mem.POSITION].copy(), m[mem.VELOCITY].copy(), m[mem.ACCELERATION].copy())
         phase = MotionPhase(int(m[mem.PHASE]))
@@ -200,12 +201,20 @@ class PumaController(LeafSystem):
             reference_position=previous.position, reference_velocity=previous.velocity,
             reference_stop_position=previous.position if on_line else self._reference.joint_brake_end(previous),
             saturated_time_s=m[mem.SATURATED_TIME], lower_rad=self._lower, upper_rad=self._upper)
-        latch = self._read_latch(m).update(
-            context.get_time(), own_cause=own_cause, panic_in=self._optional_input(context, self._panic_in_port),
-            reset_input=self._optional_input(context, self._reset_port))
-        self._write_latch(m, latch)
+        panic_in = self._optional_input(context, self._panic_in_port)
+        reset_input = self._optional_input(context, self._reset_port)
+        if (own_cause == PanicCause.NONE and panic_in == 0.0 and m[mem.PANIC_CAUSE] == 0.0
+                and same_float(reset_input, float(m[mem.PANIC_RESET_INPUT]))):
+            # Not tripped, nothing to trip on, the reset input as it was: the latch (and
+            # its part of the memory) stays as it is (PanicLatch.update returns it).
+            tripped = False
+        else:
+            latch = self._read_latch(m).update(context.get_time(), own_cause=own_cause, panic_in=panic_in,
+                                               reset_input=reset_input)
+            self._write_latch(m, latch)
+            tripped = latch.tripped
         # A tripped arm ignores its commands until reset.
-        mode, value = ("stop", None) if latch.tripped else self._command(context)
+        mode, value = ("stop", None) if tripped else self._command(context)
         reference, phase, at_goal = self._reference.advance(m, phase, previous, mode, value)
         m[mem.PHASE] = phase
         tolerance, speed_tolerance = self.params.position_tolerance_rad, self.params.velocity_tolerance_rad_per_s
@@ -222,9 +231,13 @@ class PumaController(LeafSystem):
             if not isinstance(command, ArmCommand):
                 raise InputError(f"arm_command must carry an ArmCommand, got {type(command).__name__}")
             if command.mode == "joint":
-                if command is not self._joint_command:  # the same object comes back every period
+                last = self._joint_command
+                # The same command (or the station's copy of it, sharing its tuple) comes
+                # back every period.
+                if command is not last and (last is None or command.q_target_rad is not last.q_target_rad):
                     target = np.clip(np.array(command.q_target_rad), self._lower, self._upper)
-                    self._joint_command, self._joint_target = command, target
+                    self._joint_target = target
+                self._joint_command = command
                 return "joint", self._joint_target.copy()
             return command.mode, (command if command.mode == "line" else None)
         if self._target_port.HasValue(context):
@@ -244,20 +257,17 @@ class PumaController(LeafSystem):
         """The torque of the control law (clamped); writes the reference, the clamped
         joints and ``reached`` into the memory ``m``."""
         plant, plant_context = self._plant, self._plant_context
+        position, velocity, acceleration = reference.position, reference.velocity, reference.acceleration
         plant.SetPositions(plant_context, q)
         gravity = plant.CalcGravityGeneralizedForces(plant_context).tolist()
-        inertial = (plant.CalcMassMatrix(plant_context) @ reference.acceleration).tolist()
+        inertial = (plant.CalcMassMatrix(plant_context) @ acceleration).tolist()
         # τ = -τ_g + M a_ref + B v_ref + Kp (q_ref - q) + Kd (v_ref - v), clamped: element-wise
         # in floats, in numpy's order.
-        torque, clamped = [], []
-        for g, Ma, b, kp, kd, q_ref, v_ref, qi, vi, limit in zip(
-                gravity, inertial, self._gains[0], self._gains[1], self._gains[2], reference.position.tolist(),
-                reference.velocity.tolist(), q.tolist(), v.tolist(), self._gains[3]):
-            tau = -g + Ma + b * v_ref + kp * (q_ref - qi) + kd * (v_ref - vi)
-            torque.append(tau)
-            clamped.append(min(max(tau, -limit), limit))
-        m[mem.POSITION], m[mem.VELOCITY], m[mem.ACCELERATION] = (reference.position, reference.velocity,
-                                                                 reference.acceleration)
+        damping, kp, kd, limits = self._gains
+        torque = [-g + Ma + b * v_ref + p * (q_ref - qi) + d * (v_ref - vi) for g, Ma, b, p, d, q_ref, v_ref, qi, vi in
+                  zip(gravity, inertial, damping, kp, kd, position.tolist(), velocity.tolist(), q.tolist(), v.tolist())]
+        clamped = [min(max(tau, -limit), limit) for tau, limit in zip(torque, limits)]
+        m[mem.REFERENCE] = np.concatenate((position, velocity, acceleration))
         m[mem.SATURATED] = [1.0 if c != t else 0.0 for c, t in zip(clamped, torque)]
         m[mem.REACHED] = 1.0 if reached else 0.0
         return np.array(clamped)
@@ -265,8 +275,8 @@ class PumaController(LeafSystem):
     def _store(self, discrete_state, m, m0, torque):
         """Writes the memory ``m``, the torque, and the output groups whose mirrored value
         differs from the memory before the update ``m0`` (all of them when None)."""
-        discrete_state.set_value(int(self._memory), m)
-        discrete_state.set_value(int(self._groups["torque"]), torque)
+        discrete_state.set_value(self._memory_index, m)
+        discrete_state.set_value(self._torque_index, torque)
         for (index, part), name in zip(self._mirrors, mem.MIRRORED_OUTPUTS):
             if m0 is None or name in _ALWAYS_WRITTEN or m[part.start] != m0[part.start]:
                 discrete_state.set_value(index, m[part])

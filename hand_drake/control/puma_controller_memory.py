@@ -17,6 +17,7 @@ _n = NUM_JOINTS
 POSITION = slice(0, _n)  # reference joint angles q_ref (rad); mirror of position_commanded
 VELOCITY = slice(_n, 2 * _n)  # v_ref (rad/s); mirror of velocity_commanded
 ACCELERATION = slice(2 * _n, 3 * _n)  # a_ref (rad/s²)
+REFERENCE = slice(0, 3 * _n)  # q_ref, v_ref, a_ref in one
 SATURATED = slice(3 * _n, 4 * _n)  # 1 where the torque was clamped; mirror of torque_saturated
 REACHED = 4 * _n  # mirror of target_reached
 PHASE = REACHED + 1  # MotionPhase code; mirror of motion_phase

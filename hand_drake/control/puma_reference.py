@@ -133,13 +133,19 @@ class PumaReference:
 
     def _arrays(self, command: ArmCommand) -> tuple:
         """(X_AT_start 4×4, direction_A, the 15 geometry numbers the memory keeps) of a
-        line command, from the last call when it is the same object (ArmCommand is frozen;
-        equal commands could still differ in the sign of a zero)."""
-        if command is not self._command:
+        line command, from the last call when it is the same object or carries the same
+        ``X_AT_start`` and ``direction_A`` tuples (ArmCommand is frozen; equal commands
+        could still differ in the sign of a zero, the same tuple objects cannot)."""
+        last = self._command
+        if command is not last and (last is None or command.X_AT_start is not last.X_AT_start
+                                    or command.direction_A is not last.direction_A):
+            # A new pose or direction: the station's copies of one command share their
+            # field tuples (the same floats), so only those are compared.
             X_AT_start = command.X_AT_start_matrix
             direction = np.array(command.direction_A)
             geometry = np.concatenate((X_AT_start[:3, :3].ravel(), X_AT_start[:3, 3], direction))
-            self._command, self._command_arrays = command, (X_AT_start, direction, geometry)
+            self._command_arrays = X_AT_start, direction, geometry
+        self._command = command
         return self._command_arrays
 
     def _stored_line(self, m):
