@@ -76,8 +76,13 @@ class PumaReference:
         if phase in (MotionPhase.LINE_JOIN, MotionPhase.LINE, MotionPhase.STOP_LINE) and (
                 m[mem.LINE_GEOMETRY].tolist() == geometry.tolist()):
             line, s_state, limits = self._stored_line(m)
-            reach = LineReach(float(m[mem.LINE_REACH][0]), float(m[mem.LINE_REACH][1]),
-                              bool(m[mem.LINE_REACH][2] > 0.5), m[mem.LINE_REACH][3:].copy())
+            scanned_m, reachable_m, boundary_found = m[mem.LINE_REACH][:3].tolist()
+            if boundary_found > 0.5 or command.distance_m <= scanned_m:
+                # The reach is known to distance_m already: extend_reach would return it
+                # as it is (its part of the memory stays).
+                reach = None
+            else:
+                reach = LineReach(scanned_m, reachable_m, False, m[mem.LINE_REACH][3:].copy())
         else:
             # A new line; its limits hold until it ends (its reach depends on them).
             limits = command.line_limits
@@ -96,16 +101,19 @@ class PumaReference:
             m[mem.LINE_PROGRESS] = 0.0
             m[mem.LINE_MOTION] = (0.0, 0.0, *limits)
             phase = MotionPhase.LINE_JOIN
-        reach = extend_reach(line, reach, command.distance_m)
-        m[mem.LINE_REACH] = (reach.scanned_m, reach.reachable_m, float(reach.boundary_found), *reach.q_at_scanned_rad)
-        m[mem.LINE_UNREACHABLE] = float(command.distance_m > reach.reachable_m)
+        if reach is not None:
+            reach = extend_reach(line, reach, command.distance_m)
+            m[mem.LINE_REACH] = (reach.scanned_m, reach.reachable_m, float(reach.boundary_found),
+                                 *reach.q_at_scanned_rad)
+            reachable_m = reach.reachable_m
+        m[mem.LINE_UNREACHABLE] = float(command.distance_m > reachable_m)
         if phase == MotionPhase.LINE_JOIN:
             q_start = m[mem.LINE_Q0].copy()
             reference = self.joint_step(previous, q_start)
             if np.array_equal(reference.position, q_start) and at_rest(reference):
                 phase = MotionPhase.LINE  # on the line's start: along it from the next update
             return reference, phase, False
-        goal = min(command.distance_m, reach.reachable_m)
+        goal = min(command.distance_m, reachable_m)
         s_next, reference = self._follow_line(m, line, previous, s_state, limits,
                                               lambda trajectory, state: trajectory.step_1d(*state, goal))
         return reference, MotionPhase.LINE, s_next == (goal, 0.0, 0.0)
