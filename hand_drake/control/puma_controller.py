@@ -79,6 +79,10 @@ _OUTPUT_GROUPS = (("torque_commanded", "torque"), ("position_commanded", "positi
 _ALWAYS_WRITTEN = ("position", "velocity", "saturated")
 
 
+# MotionPhase by code.
+_PHASES = tuple(MotionPhase(code) for code in range(max(MotionPhase) + 1))
+
+
 class PumaController(LeafSystem):
     """Joint-space PD + gravity (+ inertia and damping feed-forward) control of the
     PUMA 560 with joint, straight-line and stop commands and the arm side of the panic
@@ -184,7 +188,7 @@ class PumaController(LeafSystem):
         m = np.zeros(mem.SIZE)
         m[mem.PHASE] = MotionPhase.STOP_JOINT
         self._write_latch(m, PanicLatch())
-        torque = self._control(m, reference, q, v, reached=False)
+        torque, _ = self._control(m, reference, q, v, reached=False)
         self._store(discrete_state, m, None, torque)
 
     def _update(self, context, discrete_state):
@@ -192,7 +196,7 @@ class PumaController(LeafSystem):
         m0 = discrete_state.get_value(self._memory_index).copy()
         m = m0.copy()
         previous = KinematicState(m[mem.POSITION].copy(), m[mem.VELOCITY].copy(), m[mem.ACCELERATION].copy())
-        phase = MotionPhase(int(m[mem.PHASE]))
+        phase = _PHASES[int(m[mem.PHASE])]
         # On a line the reference brakes along the line, whose followable part keeps
         # clear of the limit band; elsewhere it brakes in joint space.
         on_line = phase in (MotionPhase.LINE, MotionPhase.STOP_LINE)
@@ -220,8 +224,8 @@ class PumaController(LeafSystem):
         tolerance, speed_tolerance = self.params.position_tolerance_rad, self.params.velocity_tolerance_rad_per_s
         settled = (all(abs(a - b) <= tolerance for a, b in zip(q.tolist(), reference.position.tolist()))
                    and all(abs(x) <= speed_tolerance for x in v.tolist()))
-        torque = self._control(m, reference, q, v, reached=at_goal and settled)
-        m[mem.SATURATED_TIME] = m0[mem.SATURATED_TIME] + self.params.period_s if m[mem.SATURATED].any() else 0.0
+        torque, saturated = self._control(m, reference, q, v, reached=at_goal and settled)
+        m[mem.SATURATED_TIME] = m0[mem.SATURATED_TIME] + self.params.period_s if saturated else 0.0
         self._store(discrete_state, m, m0, torque)
 
     def _command(self, context):
@@ -253,9 +257,9 @@ class PumaController(LeafSystem):
         m[mem.PANIC_OUT], m[mem.PANIC_CAUSE] = float(latch.own_cause), float(latch.cause)
         m[mem.PANIC_TRIP_TIME], m[mem.PANIC_RESET_INPUT] = float(latch.trip_time_s), float(latch.reset_input)
 
-    def _control(self, m, reference: KinematicState, q, v, *, reached: bool) -> np.ndarray:
-        """The torque of the control law (clamped); writes the reference, the clamped
-        joints and ``reached`` into the memory ``m``."""
+    def _control(self, m, reference: KinematicState, q, v, *, reached: bool) -> tuple:
+        """(the torque of the control law, clamped; whether a joint was clamped); writes
+        the reference, the clamped joints and ``reached`` into the memory ``m``."""
         plant, plant_context = self._plant, self._plant_context
         position, velocity, acceleration = reference.position, reference.velocity, reference.acceleration
         plant.SetPositions(plant_context, q)
@@ -268,9 +272,10 @@ class PumaController(LeafSystem):
                   zip(gravity, inertial, damping, kp, kd, position.tolist(), velocity.tolist(), q.tolist(), v.tolist())]
         clamped = [min(max(tau, -limit), limit) for tau, limit in zip(torque, limits)]
         m[mem.REFERENCE] = np.concatenate((position, velocity, acceleration))
-        m[mem.SATURATED] = [1.0 if c != t else 0.0 for c, t in zip(clamped, torque)]
+        saturated = [1.0 if c != t else 0.0 for c, t in zip(clamped, torque)]
+        m[mem.SATURATED] = saturated
         m[mem.REACHED] = 1.0 if reached else 0.0
-        return np.array(clamped)
+        return np.array(clamped), 1.0 in saturated
 
     def _store(self, discrete_state, m, m0, torque):
         """Writes the memory ``m``, the torque, and the output groups whose mirrored value
