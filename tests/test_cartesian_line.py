@@ -2,13 +2,16 @@
 of the closed-form IK, the joint reference keeping the tool on the line, and the reach
 scan stopping where the line can no longer be followed."""
 
+import warnings
+
 import numpy as np
+import pytest
 
 from hand_drake.control.cartesian_line import (REACH_RESOLUTION_M, CartesianLine, extend_reach, joint_reference,
                                                start_reach)
 from hand_drake.control.puma_controller_params import DEFAULT_MOTION_LIMITS
 from hand_drake.params.puma560 import PUMA560
-from hand_drake.puma.kinematics import flange_pose, tool_jacobian
+from hand_drake.puma.kinematics import flange_pose, tool_jacobian, tool_jacobians
 from hand_drake.puma.named_poses import named_pose
 
 X_EH = np.eye(4)
@@ -92,3 +95,33 @@ def test_an_unreachable_start_is_reported_as_none():
     line = CartesianLine(X_far, np.array([0.0, 0.0, -1.0]), X_EH, LOWER, UPPER, DEFAULT_MOTION_LIMITS, 0.1, 0.5)
     assert start_reach(line, q0) is None
     assert joint_reference(line, 0.0, 0.0, 0.0, q0) is None
+
+
+def test_joint_rates_at_a_singular_wrist_are_none_without_a_warning():
+    """The LAPACK solve is called without numpy.linalg.solve's wrapper: a singular J must
+    still give None (not NaN rates, not a RuntimeWarning)."""
+    q_singular = np.zeros(6)  # wrist and elbow singular: LU meets an exact zero pivot
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.solve(tool_jacobians(q_singular.reshape(1, 6), X_EH)[0], np.ones(6))
+    line = line_from(q_singular, [0.0, 0.0, -1.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert line.joint_rates_per_metre(q_singular) is None
+        assert line.joint_rates_per_metre(named_pose("qn")) is not None
+
+
+def test_a_repeated_joint_reference_is_the_same_and_its_own_copy():
+    """joint_reference keeps the last point of the line (a line held at rest asks for it
+    every period): the same bits again, in arrays of its own."""
+    q0 = named_pose("qn")
+    line = line_from(q0, [0.6, 0.0, -0.8])
+    first = joint_reference(line, 0.02, 0.05, 0.1, q0)
+    first_copy = [x.copy() for x in first]
+    for x in first:
+        x[:] = np.nan  # the caller's arrays are its own
+    again = joint_reference(line, 0.02, 0.05, 0.1, q0)
+    fresh = joint_reference(line_from(q0, [0.6, 0.0, -0.8]), 0.02, 0.05, 0.1, q0)
+    for a, b, c in zip(first_copy, again, fresh):
+        assert a.tobytes() == b.tobytes() == c.tobytes()
+    moved = joint_reference(line, 0.021, 0.05, 0.1, q0)
+    assert not np.array_equal(moved[0], again[0])

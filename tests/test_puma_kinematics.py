@@ -14,6 +14,7 @@ from hand_drake.params.puma560 import PUMA560
 from hand_drake.puma.kinematics import (
     UnreachablePoseError, arm_inverse_kinematics, dh_frame_poses, flange_pose, inverse_kinematics,
     inverse_kinematics_wrist, nearest_solution, solve_nearest, tool_jacobian, tool_jacobians, wrist_pose)
+from hand_drake.puma.kinematics import _fit_angle
 from hand_drake.puma.model import add_puma560
 from hand_drake.puma.named_poses import NAMED_POSES, named_pose
 
@@ -256,3 +257,29 @@ def test_solve_nearest_is_the_nearest_of_all_eight_solutions_bit_for_bit():
             got = solve_nearest(X_AE, reference)
             assert got == expected
             assert [x.hex() for x in got.q] == [x.hex() for x in expected.q]
+
+
+def _fit_angle_by_search(value, target, lower, upper):
+    """Every 2π shift of ``value`` into [lower, upper], the first nearest ``target``
+    (what kinematics._fit_angle stands for)."""
+    k_low = math.ceil((lower - value) / (2.0 * math.pi) - 1e-12)
+    k_high = math.floor((upper - value) / (2.0 * math.pi) + 1e-12)
+    best = None
+    for k in range(k_low, k_high + 1):
+        candidate = value + 2.0 * math.pi * k
+        if best is None or abs(candidate - target) < abs(best - target):
+            best = candidate
+    return None if best is None else min(max(best, lower), upper)
+
+
+def test_angle_fitting_shortcut_is_the_search_bit_for_bit():
+    """An in-range angle near its target is returned without the search: the same float
+    (the sign of a zero included) for angles in and out of range, near and far."""
+    rng = np.random.default_rng(3)
+    for lower, upper in zip(LOWER, UPPER):
+        values = np.concatenate((rng.uniform(-7.0, 7.0, 300), [0.0, -0.0, lower, upper, math.pi, -math.pi]))
+        for value in values.tolist():
+            for target in (value, value + 2.9, value - 3.1, rng.uniform(-7.0, 7.0), 0.0):
+                expected = _fit_angle_by_search(value, target, lower, upper)
+                got = _fit_angle(value, target, lower, upper)
+                assert (got is None and expected is None) or got.hex() == expected.hex(), (value, target)

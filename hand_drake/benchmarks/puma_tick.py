@@ -5,11 +5,12 @@ The default grasp (or ``--scenario``) runs on the station for ``--duration`` sim
 seconds while every tick of the PUMA controller is recorded: its time, its inputs
 (measured state, the ArmCommand, the optional panic inputs), its discrete state before
 and after, and the wall time of its update callback (``time.perf_counter``) as the
-station ran it. Each recorded tick is then replayed ``--repeat`` times on a context of its
-own (state and inputs set back, the update callback timed again), all ticks in their
-recorded order, ``--repeat`` passes; the fastest pass of each tick counts, which takes
-out most of the noise of a shared machine. The table gives
-the median, 90th percentile and largest µs per tick, as run and as replayed, per motion
+station ran it. The recorded ticks are then replayed on a context of their own (state
+and inputs set back, the update callback timed again), in their recorded order,
+``--repeat`` passes over all of them (so that what the controller keeps from one tick to
+the next is what the previous tick left, as in the station); the fastest pass of each
+tick counts, which takes out most of the noise of a shared machine. The table gives the
+median, 90th percentile and largest µs per tick, as run and as replayed, per motion
 phase after the tick:
 
 * line: along a Cartesian line (``LINE``, ``STOP_LINE``): closed-form IK, tool Jacobians;
@@ -170,7 +171,7 @@ def format_report(report: dict) -> str:
 def main(argv=None) -> int:
     parser = benchmark_parser("puma_tick", __doc__)
     parser.add_argument("--duration", type=float, default=10.0, help="simulated seconds recorded (default 10)")
-    parser.add_argument("--repeat", type=int, default=5, help="replays of each tick, fastest counts (default 5)")
+    parser.add_argument("--repeat", type=int, default=5, help="replay passes over the ticks, each tick's fastest counts (default 5)")
     parser.add_argument("--scenario", default="defaults", help="shipped scenario name or YAML path")
 
     def prepare(args):
