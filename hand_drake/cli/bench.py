@@ -2,7 +2,8 @@
 buttons in the viewer (:mod:`hand_drake.episode.bench`), what the hand senses drawn on it.
 
 The URL is printed; the simulation advances in real time (``--realtime-rate``, 0 = as fast as
-it can) and the viewer keeps serving until Ctrl-C. Bad input is one line on stderr and exit
+it can) and the viewer keeps serving until Ctrl-C (or SIGTERM): the bench then stops within one
+supervisor period of simulation, even mid-primitive, prints one line and exits 0. Bad input is one line on stderr and exit
 status 2.
 """
 
@@ -52,5 +53,6 @@ def run(args) -> int:
     station = build_station(scenario, meshcat=meshcat, operator=True)
     session = BenchSession(station, meshcat, realtime_rate=rate, out=lambda line: print(line, flush=True))
     print("Bench ready: the buttons are in the viewer's controls panel; Ctrl-C to quit.", flush=True)
-    session.run()
+    stopped_by = session.run()
+    print(f"Bench stopped ({stopped_by or 'done'}) at {session.root.get_time():.2f} s simulated.", flush=True)
     return 0

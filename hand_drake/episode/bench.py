@@ -18,7 +18,9 @@ approach's, deg) and the squeeze's tendon torque (N·m).
 
 from __future__ import annotations
 
+import signal
 import tempfile
+import threading
 
 from pydrake.geometry import Mesh, Rgba
 from pydrake.math import RigidTransform
@@ -126,10 +128,32 @@ class BenchSession:
             if seq.operator_message.startswith("refused"):
                 self.show(seq.operator_message)
 
-    def run(self, until_s: float | None = None) -> None:
-        """Steps until ``until_s`` of simulated time (None: until Ctrl-C)."""
+    def run(self, until_s: float | None = None) -> str | None:
+        """Steps until ``until_s`` of simulated time (None: until Ctrl-C or SIGTERM).
+
+        Returns the name of the signal that stopped it ("SIGINT", "SIGTERM"), or None.
+        The signals are caught here, in the main thread, even when the process started
+        with SIGINT ignored (a job started in the background of a non-interactive shell
+        inherits that, and Python then never raises KeyboardInterrupt); the handler only
+        notes the signal, so the bench stops after the supervisor period being simulated
+        (28 ms simulated, well under a second of wall time even at 0.1× real time),
+        whatever primitive is running. A second signal interrupts at once."""
+        stop = []
+
+        def note(signum, _frame):
+            if stop:
+                raise KeyboardInterrupt
+            stop.append(signal.Signals(signum).name)
+
+        handled = (signal.SIGINT, signal.SIGTERM)
+        main = threading.current_thread() is threading.main_thread()
+        previous = {s: signal.signal(s, note) for s in handled} if main else {}
         try:
-            while until_s is None or self.root.get_time() < until_s - 1e-9:
+            while not stop and (until_s is None or self.root.get_time() < until_s - 1e-9):
                 self.step()
         except KeyboardInterrupt:
-            pass
+            stop.append("SIGINT")
+        finally:
+            for s, handler in previous.items():
+                signal.signal(s, handler)
+        return stop[0] if stop else None
