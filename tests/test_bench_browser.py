@@ -165,8 +165,10 @@ def test_clicks_in_the_page_grasp_lift_put_back_and_ctrl_c_ends_the_bench():
             bench.wait_for(r"unflex: success")
             _click(page, "run the whole program")
             bench.wait_for(r"reset: success")  # the program's reset; its open and approach follow
+            sent = time.monotonic()
             bench.process.send_signal(signal.SIGINT)  # Ctrl-C while the program's primitives run
             assert bench.process.wait(timeout=30) == 0
+            print(f"the bench exited {time.monotonic() - sent:.2f} s after SIGINT")
             assert re.match(r"^Bench stopped \(SIGINT\) at \d+\.\d\d s simulated\.$", bench.rest()[-1]), bench.seen[-3:]
             browser.close()
     finally:

@@ -18,7 +18,8 @@ from dataclasses import replace
 from hand_drake.errors import InputError
 from hand_drake.io import check_output_path, write_json_report
 from hand_drake.params.rates import Rates
-from hand_drake.station.builder import add_station_plant, build_station
+from hand_drake.station.builder import build_station
+from hand_drake.station.station_plant import add_station_plant
 
 #: The plant step the targets are stated against (the thesis station's, 0.875 ms).
 REFERENCE_PLANT_STEP_S = Rates().plant_time_step_s
@@ -76,7 +77,7 @@ def machine_line(info: dict) -> str:
 
 
 def physics_floor_s_per_s(scenario, duration_s: float) -> dict:
-    """The station's plant alone (:func:`~hand_drake.station.builder.add_station_plant`:
+    """The station's plant alone (:func:`~hand_drake.station.station_plant.add_station_plant`:
     the same PUMA, hand, table and object, same step and contact model) stepped for
     ``duration_s`` with constant inputs: the arm's actuation and the hand's desired state
     are what the full station applies at t = 0 (the controller's gravity hold and the

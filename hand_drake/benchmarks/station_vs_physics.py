@@ -10,7 +10,7 @@
   squeeze → lift → hold); with ``--duration S``, only its first S seconds;
   Wall time and this process's CPU time are both measured (on a shared machine the CPU
   time is the steadier figure);
-* **physics floor**: the same plant (:func:`~hand_drake.station.builder.add_station_plant`)
+* **physics floor**: the same plant (:func:`~hand_drake.station.station_plant.add_station_plant`)
   stepped over the same simulated time with constant inputs
   (:func:`~hand_drake.benchmarks.common.physics_floor_s_per_s`), at the reference plant step
   (0.875 ms) and at the scenario's step (one measurement when they are the same).
