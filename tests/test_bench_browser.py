@@ -141,7 +141,9 @@ def test_clicks_in_the_page_grasp_lift_put_back_and_ctrl_c_ends_the_bench():
             assert page.evaluate("() => viewer.scene_tree.find(['hand_drake', 'bench', 'message']).object !== undefined")
             _click(page, "approach")
             bench.wait_for(r"approach: success: at the pre-grasp pose")
+            told = time.monotonic()
             _wait_until(page, PALM, palm_start, at_least_m=0.10)  # the page shows the arm moving
+            print(f"the page showed the palm moved {time.monotonic() - told:.1f} s after approach succeeded")
             _click(page, "reach")
             bench.wait_for(r"reach: success: palm contact")
             _click(page, "flex")

@@ -52,7 +52,7 @@ def run(args) -> int:
     meshcat.SetCameraPose([1.15, -0.45, 0.8], [0.55, 0.3, 0.33])
     station = build_station(scenario, meshcat=meshcat, operator=True)
     session = BenchSession(station, meshcat, realtime_rate=rate, out=lambda line: print(line, flush=True))
-    print("Bench ready: the buttons are in the viewer's controls panel; Ctrl-C to quit.", flush=True)
-    stopped_by = session.run()
+    stopped_by = session.run(ready=lambda: print(
+        "Bench ready: the buttons are in the viewer's controls panel; Ctrl-C to quit.", flush=True))
     print(f"Bench stopped ({stopped_by or 'done'}) at {session.root.get_time():.2f} s simulated.", flush=True)
     return 0

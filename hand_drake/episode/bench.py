@@ -128,8 +128,10 @@ class BenchSession:
             if seq.operator_message.startswith("refused"):
                 self.show(seq.operator_message)
 
-    def run(self, until_s: float | None = None) -> str | None:
-        """Steps until ``until_s`` of simulated time (None: until Ctrl-C or SIGTERM).
+    def run(self, until_s: float | None = None, ready=None) -> str | None:
+        """Steps until ``until_s`` of simulated time (None: until Ctrl-C or SIGTERM);
+        ``ready()`` is called once the signals are caught (a Ctrl-C before then, in a
+        process started with SIGINT ignored, would be lost).
 
         Returns the name of the signal that stopped it ("SIGINT", "SIGTERM"), or None.
         The signals are caught here, in the main thread, even when the process started
@@ -149,6 +151,8 @@ class BenchSession:
         main = threading.current_thread() is threading.main_thread()
         previous = {s: signal.signal(s, note) for s in handled} if main else {}
         try:
+            if ready is not None:
+                ready()
             while not stop and (until_s is None or self.root.get_time() < until_s - 1e-9):
                 self.step()
         except KeyboardInterrupt:
