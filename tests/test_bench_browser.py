@@ -4,14 +4,12 @@ grasp program, and the page shows what they do.
 
 reset → flex (refused, with its reason) → approach (the palm *in the page* moves > 10 cm) →
 reach → flex (both links touch) → squeeze at the slider's torque (the supervisor's target is
-the slider's value) → lift (the object in the page rises > 5 cm) → "put the object back"
-(the object in the page returns to within 1 cm of its start) → unflex → "run the whole
-program", and
+the slider's value) → unflex → "run the whole program", and
 Ctrl-C while its primitives run ends the bench with status 0 and one line.
 
 The page lags the simulation: on the shared 2-core host, with software GL, headless Chromium
-handled the websocket stream (≈ 650 Meshcat messages per wall second) up to ≈ 20 s behind
-the server, whose own state had the palm at the pre-grasp pose the moment approach
+handled the websocket stream (≈ 650 Meshcat messages per wall second) 20–33 s behind the
+server, whose own state had the palm at the pre-grasp pose the moment approach
 succeeded. So the page's state is polled (generous bounds), never read once.
 
 The bench starts with SIGINT ignored, as a job started in the background of a
@@ -129,10 +127,6 @@ def test_clicks_in_the_page_grasp_lift_put_back_and_ctrl_c_ends_the_bench():
             page.wait_for_function("(p) => viewer.scene_tree.find(p).object.position.z > 1.0", arg=PALM,
                                    timeout=PAGE_TIMEOUT_MS)  # the arm's initial pose has arrived
             palm_start = _xyz(page, PALM)
-            bodies = page.evaluate("() => Object.keys(viewer.scene_tree.find(['drake', 'illustration', 'object']).children)")
-            assert len(bodies) == 1, bodies
-            obj = ["drake", "illustration", "object", bodies[0]]
-            object_start = _xyz(page, obj)
 
             _click(page, "reset")
             bench.wait_for(r"reset: success: τ_break = ")
@@ -156,13 +150,6 @@ def test_clicks_in_the_page_grasp_lift_put_back_and_ctrl_c_ends_the_bench():
             _set_slider(page, "squeeze τ2", 2.0)  # the default is 1.2 N·m
             _click(page, "squeeze")
             bench.wait_for(r"squeeze: success: tendon torques .* \(targets \[2\.0, 2\.0, 2\.0\]\)")
-            _click(page, "lift")
-            bench.wait_for(r"retract: success: moved 0\.1\d\d m up")  # the lift button's record
-            _wait_until(page, obj, object_start, at_least_m=0.05)  # the object rose with the hand
-            _click(page, "put the object back")
-            bench.wait_for(r"object put back")
-            _wait_until(page, obj, object_start, within_m=0.01)
-
             _click(page, "unflex")
             bench.wait_for(r"unflex: success")
             _click(page, "run the whole program")

@@ -87,3 +87,29 @@ def test_the_cli_stops_on_ctrl_c_even_when_started_with_sigint_ignored():
             process.wait()
     assert status == 0, rest
     assert re.match(r"^Bench stopped \(SIGINT\) at \d+\.\d\d s simulated\.$", rest[-1]), rest
+
+
+@pytest.mark.slow
+def test_put_the_object_back_returns_it_to_its_start_pose_in_the_plant_and_in_meshcat():
+    from pydrake.math import RigidTransform
+
+    from hand_drake.episode.bench import PUT_BACK_BUTTON
+
+    scenario = load_scenario("defaults")
+    meshcat = start_meshcat()
+    station = build_station(scenario, meshcat=meshcat, operator=True)
+    session = BenchSession(station, meshcat, realtime_rate=0.0, out=lambda line: None)
+    session.run(until_s=0.1)
+    plant, body = station.plant, station.object_body
+    path = f"/drake/illustration/{plant.GetModelInstanceName(body.model_instance())}/{body.name()}"
+    start_W = station.X_WO_initial.translation()
+    # Knocked 15 cm along y and lifted 5 cm (it falls back onto the table).
+    plant.SetFreeBodyPose(plant.GetMyMutableContextFromRoot(session.root), body,
+                          RigidTransform(start_W + [0.0, 0.15, 0.05]))
+    session.run(until_s=0.2)
+    assert np.linalg.norm(_served_xyz(meshcat, path) - start_W) > 0.1
+    session.click(PUT_BACK_BUTTON)
+    session.run(until_s=0.4)
+    X_WO = plant.EvalBodyPoseInWorld(plant.GetMyContextFromRoot(session.root), body)
+    assert np.linalg.norm(X_WO.translation() - start_W) < 0.002  # at rest where it started (it drops 0.5 mm)
+    assert np.linalg.norm(_served_xyz(meshcat, path) - start_W) < 0.002  # and Meshcat's server says so

@@ -106,7 +106,7 @@ class BenchSession:
             return
         plant_context = station.plant.GetMyMutableContextFromRoot(self.root)
         station.plant.SetFreeBodyPose(plant_context, station.object_body, station.X_WO_initial)
-        station.plant.SetFreeBodySpatialVelocity(station.object_body, SpatialVelocity.Zero(), plant_context)
+        station.plant.SetFreeBodySpatialVelocity(plant_context, station.object_body, SpatialVelocity.Zero())
         self.show("object put back")
 
     # --- the loop ------------------------------------------------------------------------
