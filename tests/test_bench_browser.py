@@ -111,7 +111,7 @@ def _wait_until(page, path, start, *, at_least_m=None, within_m=None):
         arg=[path, start, at_least_m, within_m], timeout=PAGE_TIMEOUT_MS, polling=250)
 
 
-def test_clicks_in_the_page_grasp_lift_put_back_and_ctrl_c_ends_the_bench():
+def test_clicks_in_the_page_grasp_squeeze_and_ctrl_c_ends_the_bench():
     from playwright.sync_api import sync_playwright
 
     bench = Bench()
