@@ -11,6 +11,7 @@ import re
 import signal
 import subprocess
 import sys
+import threading
 from dataclasses import replace
 from pathlib import Path
 
@@ -37,6 +38,9 @@ def _served_xyz(meshcat, path):
 
 @pytest.mark.slow
 def test_frames_reach_meshcat_and_ctrl_c_mid_program_stops_within_one_period():
+    # The session catches signals in the main thread only (pytest-xdist runs tests there too);
+    # elsewhere the SIGINT below would interrupt the test runner itself.
+    assert threading.current_thread() is threading.main_thread()
     scenario = load_scenario("defaults")
     scenario = replace(scenario, visualization=replace(scenario.visualization, show_hand_state=True))
     meshcat = start_meshcat()
