@@ -18,7 +18,9 @@ approach's, deg) and the squeeze's tendon torque (N·m).
 
 from __future__ import annotations
 
+import signal
 import tempfile
+import threading
 
 from pydrake.geometry import Mesh, Rgba
 from pydrake.math import RigidTransform
@@ -104,7 +106,7 @@ class BenchSession:
             return
         plant_context = station.plant.GetMyMutableContextFromRoot(self.root)
         station.plant.SetFreeBodyPose(plant_context, station.object_body, station.X_WO_initial)
-        station.plant.SetFreeBodySpatialVelocity(station.object_body, SpatialVelocity.Zero(), plant_context)
+        station.plant.SetFreeBodySpatialVelocity(plant_context, station.object_body, SpatialVelocity.Zero())
         self.show("object put back")
 
     # --- the loop ------------------------------------------------------------------------
@@ -126,10 +128,36 @@ class BenchSession:
             if seq.operator_message.startswith("refused"):
                 self.show(seq.operator_message)
 
-    def run(self, until_s: float | None = None) -> None:
-        """Steps until ``until_s`` of simulated time (None: until Ctrl-C)."""
+    def run(self, until_s: float | None = None, ready=None) -> str | None:
+        """Steps until ``until_s`` of simulated time (None: until Ctrl-C or SIGTERM);
+        ``ready()`` is called once the signals are caught (a Ctrl-C before then, in a
+        process started with SIGINT ignored, would be lost).
+
+        Returns the name of the signal that stopped it ("SIGINT", "SIGTERM"), or None.
+        The signals are caught here, in the main thread, even when the process started
+        with SIGINT ignored (a job started in the background of a non-interactive shell
+        inherits that, and Python then never raises KeyboardInterrupt); the handler only
+        notes the signal, so the bench stops after the supervisor period being simulated
+        (28 ms simulated, well under a second of wall time even at 0.1× real time),
+        whatever primitive is running. A second signal interrupts at once."""
+        stop = []
+
+        def note(signum, _frame):
+            if stop:
+                raise KeyboardInterrupt
+            stop.append(signal.Signals(signum).name)
+
+        handled = (signal.SIGINT, signal.SIGTERM)
+        main = threading.current_thread() is threading.main_thread()
+        previous = {s: signal.signal(s, note) for s in handled} if main else {}
         try:
-            while until_s is None or self.root.get_time() < until_s - 1e-9:
+            if ready is not None:
+                ready()
+            while not stop and (until_s is None or self.root.get_time() < until_s - 1e-9):
                 self.step()
         except KeyboardInterrupt:
-            pass
+            stop.append("SIGINT")
+        finally:
+            for s, handler in previous.items():
+                signal.signal(s, handler)
+        return stop[0] if stop else None
