@@ -166,3 +166,20 @@ def test_force_mode_closing_freely_approaches_its_speed_limit_smoothly():
     steps = np.abs(np.diff(torques))
     assert np.max(steps) < 0.1 * feedforward, "no switching between the force command and a brake"
     assert bench.output("hand.clutch_state")[0] == 0, "joint 1 still follows the motor"
+
+
+def test_force_mode_wraps_link_2_on_at_its_speed_limit_after_breakaway():
+    """Once link 1 stops on the object and its clutch slips, the force loop's speed limit
+    leaves the motor the torque the slipping clutch takes (Eq. 1: τ_break / (G1 η)), so
+    link 2 wraps on at the governed speed instead of crawling (a squeeze starts so)."""
+    bench = HandBench(mode="tip", peg=PEG)
+    bench.set_finger("thumb", 19.5 * DEG, 68 * DEG)  # link 1 just short of the peg, link 2 14° short
+    thumb_command(bench, FORCE, 1.2)
+    rows = run(bench, 0.5)
+    # 14° of joint 2 is 23 rad of motor: 0.24 s at the governed 97 rad/s.
+    reached = next((r["t"] for r in rows if r["tendon"] >= 1.0), None)
+    assert reached is not None and reached < 0.35, "link 2 wrapped on at the governed speed and pressed"
+    governed = (1.0 - S.governor_margin) * S.force_max_speed_rad_per_s
+    wrapping = [r["speed"] for r in rows if 0.05 < r["t"] < reached - 0.03]
+    assert min(wrapping) >= 0.9 * governed and max(wrapping) <= 1.02 * S.force_max_speed_rad_per_s
+    assert rows[-1]["tendon"] == pytest.approx(1.2, rel=0.05)

@@ -98,7 +98,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from hand_drake.control.hand_panic import HandPanicLimits, hand_trip_cause
 from hand_drake.control.panic import NOT_TRIPPED_TIME_S, PanicCause, PanicLatch
-from hand_drake.control.slip_inference import (TURNING_COUNTS, clutch_memory_rad, infer_clutch_state,
+from hand_drake.control.slip_inference import (SLIPPING, TURNING_COUNTS, clutch_memory_rad, infer_clutch_state,
                                                slip_threshold_rad)
 from hand_drake.control.trajectories import MotionLimits, OnlineTrajectory
 from hand_drake.errors import InputError, require_finite_in_range
@@ -308,7 +308,7 @@ class HandServo(LeafSystem):
                 mode = _MODE_OF_VALUE.get(value)
                 modes.append(int(check_mode(value, MOTORS[i])) if mode is None else mode)
         break_torques = context.get_discrete_state(self._break_predicted).value().tolist()
-        self._sense_clutches(context, discrete_state, angles, velocity, memo, break_torques)
+        slipping = self._sense_clutches(context, discrete_state, angles, velocity, memo, break_torques)
 
         torque = [0.0] * n
         for i in range(n):
@@ -365,7 +365,10 @@ class HandServo(LeafSystem):
                 proportional = p.force_kp * error
                 integral = max(-self._peak - feedforward - proportional,
                                min(self._peak - feedforward - proportional, integral + p.force_ki * T * error))
-                tau = self._govern_force(feedforward + proportional + integral, speed)
+                # A slipping clutch takes τ_break / (G1 η) of the motor's torque (Eq. 1).
+                slipping_i = i < NUM_FINGERS and slipping[i]
+                slip = break_torques[i] / (p.joint1_ratio * p.worm_efficiency) if slipping_i else 0.0
+                tau = self._govern_force(feedforward + proportional + integral, speed, slip)
             else:
                 if mode == _VELOCITY:
                     target = setpoint
@@ -412,7 +415,8 @@ class HandServo(LeafSystem):
     def _sense_clutches(self, context, discrete_state, angles, velocity, memo, break_torques):
         """The slip inference and the reset's τ_break prediction (module docstring), from
         this period's samples; updates ``break_torques`` (the predictions the force loop
-        uses from this update on) and writes what changed."""
+        uses from this update on) and writes what changed. Returns, per finger, whether its
+        clutch is inferred slipping."""
         p, T = self._p, self._period
         joints = self._joints_in.Eval(context).tolist()
         delivered = self._delivered_in.Eval(context).tolist()
@@ -452,10 +456,12 @@ class HandServo(LeafSystem):
             discrete_state.set_value(self._clutch_inferred, inferred)
         if reset_memo != before[2]:
             discrete_state.set_value(self._reset_memo, reset_memo)
+        return [state == SLIPPING for state in inferred]
 
-    def _govern_force(self, tau, speed):
+    def _govern_force(self, tau, speed, slip_torque_Nm):
         """The force loop's speed limit: above half the governed speed the command may not
-        exceed a velocity loop's torque for the governed speed, b·v + Kv·(v − ω̂). (A brake
+        exceed a velocity loop's torque for the governed speed, b·v + Kv·(v − ω̂), plus what
+        a slipping clutch takes (``slip_torque_Nm``, motor N·m: a finger wrapping on). (A brake
         that acts only above the limit leaves a finger closing freely switching each period
         between the full force command and the brake; a noisy ω̂ dipping under the limit
         lets the full command through more often, whose jolts break a light clutch away
@@ -463,7 +469,7 @@ class HandServo(LeafSystem):
         p = self._p
         governed = (1.0 - p.governor_margin) * p.force_max_speed_rad_per_s
         if abs(speed) > 0.5 * governed:
-            cap = self._b * governed + p.velocity_kv * (governed - abs(speed))
+            cap = self._b * governed + p.velocity_kv * (governed - abs(speed)) + slip_torque_Nm
             tau = min(tau, cap) if speed > 0.0 else max(tau, -cap)
         return tau
 
