@@ -44,21 +44,6 @@ def test_squeeze_drives_each_tendon_torque_to_what_closure_computed():
     assert outcome.detail == "tendon torques [0.98, 1.1, 1.27] N·m (targets [1.0, 1.1, 1.3])"
 
 
-def test_squeeze_waits_for_a_tendon_still_wrapping_on_but_not_for_ever():
-    """Past the settling time the squeeze waits while a tendon has less than 90 % of its
-    target (its link 2 still wrapping on at the force loop's governed speed), up to the
-    squeeze timeout (a finger on its stops never gets there)."""
-    run = _squeeze(closure={"stable": True, "tendon_torque_Nm": [1.2, 1.2, 1.2]})
-    s = run.setup.settings
-    assert run.step(observe(5.0 + s.squeeze_settle_s + 0.01, tendon_torque=[0.7, 1.2, 1.2])) is None
-    outcome = run.step(observe(5.5, tendon_torque=[1.09, 1.2, 1.2]))
-    assert outcome.success and outcome.detail.startswith("tendon torques [1.09, 1.2, 1.2]")
-    run = _squeeze(closure={"stable": True, "tendon_torque_Nm": [1.2, 1.2, 1.2]})
-    assert run.step(observe(5.0 + s.squeeze_timeout_s - 0.01, tendon_torque=[0.1, 1.2, 1.2])) is None
-    outcome = run.step(observe(5.0 + s.squeeze_timeout_s + 0.01, tendon_torque=[0.1, 1.2, 1.2]))
-    assert outcome.success and outcome.detail.startswith("tendon torques [0.1, 1.2, 1.2]")
-
-
 def test_squeeze_without_a_closure_torque_uses_the_default_and_a_parameter_overrides_both():
     run = _squeeze(closure={"stable": True, "tendon_torque_Nm": None})
     assert [m.mode for m in run.motors[:3]] == ["force"] * 3

@@ -147,11 +147,6 @@ class PrimitiveSettings:
     # (1.2 N·m at τ_break = 0.8 N·m), and how long to settle.
     squeeze_tendon_fraction: float = 1.5
     squeeze_settle_s: float = 0.3
-    # ... and, past that, until every squeezing tendon has this fraction of its target, or
-    # for at most squeeze_timeout_s (a finger on its stops cannot get there). Choice: the
-    # force loop's governed 100 rad/s wraps a link 2 that was 14° short on in 0.24 s.
-    squeeze_reached_fraction: float = 0.9
-    squeeze_timeout_s: float = 1.0
     unflex_timeout_s: float = 2.0
     # Lift/hold: a finger that had contact and lost it, for this many ticks running (a
     # contact may flicker off an array's edge for a tick as the load comes on), means the

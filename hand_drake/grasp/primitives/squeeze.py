@@ -46,12 +46,6 @@ class TendonSqueeze:
         seq.hand_command = seq.hand_command.with_fingers(commands)
         return SqueezeMemory(taus.tolist())
 
-    def reached(self, setup, memory: SqueezeMemory, obs) -> bool:
-        """Every squeezing tendon has the setup's fraction of its target."""
-        fraction = setup.settings.squeeze_reached_fraction
-        return all(obs.tendon_torque[i] >= fraction * memory.tau_Nm[i]
-                   for i, use in enumerate(setup.behaviour.flex_fingers) if use)
-
     def done(self, setup, memory: SqueezeMemory, obs) -> Outcome:
         fingers = [i for i, use in enumerate(setup.behaviour.flex_fingers) if use]
         return Outcome(True, f"tendon torques {obs.tendon_torque[fingers].round(3).tolist()} N·m "
@@ -66,9 +60,6 @@ class PalmSqueeze(TendonSqueeze):
         seq.hand_command = seq.hand_command.with_motor(3, MotorCommand("force", setup.settings.pinch_motor_torque_Nm))
         return memory
 
-    def reached(self, setup, memory, obs) -> bool:
-        return True  # the palm motor's torque is commanded outright
-
     def done(self, setup, memory, obs):
         return Outcome(True, f"the palm motor presses the pinch with {setup.settings.pinch_motor_torque_Nm:g} N·m")
 
@@ -78,9 +69,6 @@ class NoSqueeze:
 
     def start(self, seq, setup, params, obs):
         return SqueezeMemory([0.0, 0.0, 0.0])
-
-    def reached(self, setup, memory, obs) -> bool:
-        return True
 
     def done(self, setup, memory, obs):
         return Outcome(True, "a passive hook: nothing to squeeze")
@@ -94,8 +82,7 @@ class Squeeze(Primitive):
     """Raises the finger motors' torques: force control of each flexing finger's tendon
     torque τ2 to the value closure computed (or ``tendon_torque_Nm``). The lateral pinch
     presses with the palm motor; a passive hook squeezes nothing. Done once the torques
-    have had ``squeeze_settle_s`` to settle and every tendon has
-    ``squeeze_reached_fraction`` of its target, or after ``squeeze_timeout_s``."""
+    have had ``squeeze_settle_s`` to settle."""
 
     name = "squeeze"
     PARAMS = {"tendon_torque_Nm": (0.0, 12.0)}
@@ -104,9 +91,6 @@ class Squeeze(Primitive):
         return SQUEEZE_BY_GRIP[setup.behaviour.grip].start(seq, setup, params, obs)
 
     def step(self, seq, setup, params, memory, obs):
-        st, grip = setup.settings, SQUEEZE_BY_GRIP[setup.behaviour.grip]
-        if elapsed(seq, obs) < st.squeeze_settle_s:
+        if elapsed(seq, obs) < setup.settings.squeeze_settle_s:
             return None
-        if not grip.reached(setup, memory, obs) and elapsed(seq, obs) < st.squeeze_timeout_s:
-            return None
-        return grip.done(setup, memory, obs)
+        return SQUEEZE_BY_GRIP[setup.behaviour.grip].done(setup, memory, obs)
