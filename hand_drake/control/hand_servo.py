@@ -368,7 +368,13 @@ class HandServo(LeafSystem):
                 # A slipping clutch takes τ_break / (G1 η) of the motor's torque (Eq. 1).
                 slipping_i = i < NUM_FINGERS and slipping[i]
                 slip = break_torques[i] / (p.joint1_ratio * p.worm_efficiency) if slipping_i else 0.0
-                tau = self._govern_force(feedforward + proportional + integral, speed, slip)
+                # The force loop's own speed limit acts from half its governed speed: a brake only
+                # above it leaves a finger closing freely switching each period between the full
+                # command and the brake, and a noisy ω̂ dipping under the limit lets the full
+                # command through more often, whose jolts break a light clutch away before
+                # contact (the egg's 0.25 N·m with two counts of encoder noise).
+                tau = self._govern(feedforward + proportional + integral, speed, p.force_max_speed_rad_per_s,
+                                   from_fraction=0.5, allowance_Nm=slip)
             else:
                 if mode == _VELOCITY:
                     target = setpoint
@@ -458,28 +464,15 @@ class HandServo(LeafSystem):
             discrete_state.set_value(self._reset_memo, reset_memo)
         return [state == SLIPPING for state in inferred]
 
-    def _govern_force(self, tau, speed, slip_torque_Nm):
-        """The force loop's speed limit: above half the governed speed the command may not
-        exceed a velocity loop's torque for the governed speed, b·v + Kv·(v − ω̂), plus what
-        a slipping clutch takes (``slip_torque_Nm``, motor N·m: a finger wrapping on). (A brake
-        that acts only above the limit leaves a finger closing freely switching each period
-        between the full force command and the brake; a noisy ω̂ dipping under the limit
-        lets the full command through more often, whose jolts break a light clutch away
-        before contact: the egg's 0.25 N·m with two counts of encoder noise.)"""
-        p = self._p
-        governed = (1.0 - p.governor_margin) * p.force_max_speed_rad_per_s
-        if abs(speed) > 0.5 * governed:
-            cap = self._b * governed + p.velocity_kv * (governed - abs(speed)) + slip_torque_Nm
-            tau = min(tau, cap) if speed > 0.0 else max(tau, -cap)
-        return tau
-
-    def _govern(self, tau, speed, limit):
-        """Near ``limit`` the command may not push faster: it brakes in proportion to the
-        excess over a margin below the limit."""
+    def _govern(self, tau, speed, limit, *, from_fraction=1.0, allowance_Nm=0.0):
+        """Near ``limit`` the command may not push faster: above ``from_fraction`` of the
+        governed speed (a margin below the limit) it may not exceed a velocity loop's torque
+        for the governed speed, b·v + Kv·(v − ω̂), which brakes in proportion to any excess,
+        plus ``allowance_Nm`` (motor N·m: what a slipping clutch takes as a finger wraps on)."""
         p = self._p
         governed = (1.0 - p.governor_margin) * limit
         excess = abs(speed) - governed
-        if excess > 0.0:
-            cap = self._b * governed - p.velocity_kv * excess
+        if abs(speed) > from_fraction * governed:
+            cap = self._b * governed - p.velocity_kv * excess + allowance_Nm
             tau = min(tau, cap) if speed > 0.0 else max(tau, -cap)
         return tau

@@ -144,21 +144,11 @@ def _force_closure(contacts: list):
     return bool(res.status == 0 and -res.fun > 1e-9)
 
 
-def _fingertip_contact(obs, finger: int):
-    """A finger's sensed fingertip contact (p_H, n_H), averaged over its two arrays, or None."""
-    readings = obs.link_contacts_H[finger][1]
-    if not readings:
-        return None
-    p = np.mean([r[0] for r in readings], axis=0)
-    n = np.sum([r[1] for r in readings], axis=0)
-    return p, n / np.linalg.norm(n)
-
-
 def _antipodal_closure(setup, obs) -> dict:
     fingers = [i for i, use in enumerate(setup.behaviour.flex_fingers) if use]
     contacts = []
     for i in fingers:
-        c = _fingertip_contact(obs, i)
+        c = obs.fingertip_contact_H(i)
         if c is None:
             return _verdict(False, f"the fingertip of {FINGERS[i]} senses no contact", "antipodal")
         contacts.append(c)

@@ -86,3 +86,13 @@ class Observation:
     def finger_contacts(self) -> np.ndarray:
         """(3, 2) bool: link 1 and link 2 of each finger sense contact."""
         return np.stack([self.link1_contact, self.link2_contact], axis=1)
+
+    def fingertip_contact_H(self, finger: int):
+        """Finger ``finger``'s sensed fingertip contact (p_H m, unit n_H), averaged over its
+        link-2 arrays that touch, or None."""
+        readings = self.link_contacts_H[finger][1]
+        if not readings:
+            return None
+        p = np.mean([r[0] for r in readings], axis=0)
+        n = np.sum([r[1] for r in readings], axis=0)
+        return p, n / np.linalg.norm(n)

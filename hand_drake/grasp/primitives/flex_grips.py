@@ -176,11 +176,8 @@ FINGERTIPS_MEET_M = 0.005
 
 def _fingertips_meeting(setup, obs) -> tuple:
     """Two flexing fingers whose fingertip arrays sense contact at (nearly) one place, or ()."""
-    tips = {}
-    for i, use in enumerate(setup.behaviour.flex_fingers):
-        readings = obs.link_contacts_H[i][1]
-        if use and readings:
-            tips[i] = np.mean([r[0] for r in readings], axis=0)
+    tips = {i: contact[0] for i, use in enumerate(setup.behaviour.flex_fingers)
+            if use and (contact := obs.fingertip_contact_H(i)) is not None}
     for i in tips:
         for j in tips:
             if i < j and np.linalg.norm(tips[i] - tips[j]) < FINGERTIPS_MEET_M:
