@@ -270,6 +270,7 @@ def test_the_reset_s_calibration_error_has_the_stated_distribution_over_200_rese
         dwell_steps = int(math.ceil(c.reset_dwell / H)) + 3
         errors = []
         for _ in range(count):
+            s = s._replace(preload_free=1.0)  # as after a breakaway: each reset sets the preload anew
             s, _ = run(c, s, finger, -reset_torque, dwell_steps)  # held on the stops: a reset
             predicted = c.calibration_k * reset_torque
             errors.append(s.tau_break / predicted - 1.0)
@@ -290,3 +291,30 @@ def test_the_reset_s_calibration_error_has_the_stated_distribution_over_200_rese
     assert not np.any(other == errors[:5])  # another finger
     exact, _ = resets(0.0, (0, 0), 3)
     assert np.all(exact == 0.0)  # σ = 0: τ_break = k · τ_reset exactly
+
+
+def test_after_a_reset_a_lighter_press_keeps_tau_break_and_a_harder_one_raises_it():
+    """App. B: pressing open screws the pinion back into the worm until the spring balances
+    the torque, so once a reset has ended a lighter press (a position servo holding the
+    finger on its stops with a residual torque) cannot unscrew it: τ_break stays; a harder
+    press screws it further in; after a breakaway the next reset sets it anew, lower too."""
+    c = constants(0.65)
+    finger = ToyFinger(c, c.q1_open, c.q2_open)
+    dwell_steps = int(math.ceil(c.reset_dwell / H)) + 3
+    s, _ = run(c, open_finger(c), finger, -0.02, dwell_steps)
+    assert s.tau_break == pytest.approx(c.calibration_k * 0.02, rel=1e-9)
+    s, _ = run(c, s, finger, 0.0, 1)  # the reset ends
+    s, _ = run(c, s, finger, -1e-5, 3 * dwell_steps)  # a hold's residual torque on the stops
+    assert s.tau_break == pytest.approx(c.calibration_k * 0.02, rel=1e-9)
+    s, _ = run(c, s, finger, 0.0, 1)
+    s, _ = run(c, s, finger, -0.03, dwell_steps)
+    assert s.tau_break == pytest.approx(c.calibration_k * 0.03, rel=1e-9)
+    s, _ = run(c, s, finger, 0.0, 1)
+    assert s.preload_free == 0.0
+    # A breakaway on a peg, then opening and a lighter reset: the pinion unscrewed, and
+    # screwing home it sets the preload anew.
+    peg = ToyFinger(c, c.q1_open, c.q2_open, object1=0.0)
+    s, _ = run(c, s, peg, 0.03, 600)
+    assert s.slip > 0.5 * DEG and s.preload_free == 1.0
+    s, _ = run(c, s, peg, -0.012, 1500)
+    assert s.slip == 0.0 and s.tau_break == pytest.approx(c.calibration_k * 0.012, rel=1e-9)

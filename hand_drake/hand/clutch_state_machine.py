@@ -72,6 +72,11 @@ When the motor holds the finger on its open stops (both joints within
 ``reset_dwell_s``, τ_break := k · τ_reset · (1 + ε), τ_reset the mean motor torque (the
 limited torque the amplifier actually delivers) over the stay (a running mean, so that a
 constant torque gives exactly that torque); it keeps updating while the motor holds.
+Pressing open screws the pinion back into the worm until the spring balances the torque
+(App. B), so once a reset has ended a later stay can only screw it further in, τ_break :=
+max(τ_break, k · τ · (1 + ε)), until the pinion unscrews again (s > 0, a breakaway): a
+position servo holding the finger on its stops with a residual 10⁻⁵ N·m once set a
+finger's τ_break from 0.8 to 0.001 N·m after a regrasp's reset.
 App. B "predicts" τ_break from the reset current "to within 0.5 %": ε is that calibration
 error, drawn once per reset (per stay on the stops that reaches the dwell) from
 N(0, σ²) by :func:`reset_calibration_error`, deterministically from the drive's seed,
@@ -138,6 +143,10 @@ class ClutchState(NamedTuple):
     settled_run: float  #: settled updates in a row during the settling.
     reset_count: float = 0.0  #: resets so far (stays on the stops that reached the dwell).
     reset_error: float = 0.0  #: the calibration error ε of the current (last) reset.
+    #: 1.0 while the next reset sets the spring's preload anew (before the first reset, and
+    #: once the pinion has unscrewed since the last one: s > 0); 0.0 while a press can only
+    #: screw the pinion further in.
+    preload_free: float = 1.0
 
 
 # ClutchState's fields from here on are the drive's memory (a drive system's "memo" group).
@@ -248,7 +257,7 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
     tau_break = s.tau_break
     q1_before, q1_before2, v1_before, v2_before = s.q1_prev, s.q1_prev2, s.v1_prev, s.v2_prev
     dwell, torque_mean = s.reset_dwell, s.reset_torque_mean
-    reset_count, reset_error = s.reset_count, s.reset_error
+    reset_count, reset_error, preload_free = s.reset_count, s.reset_error, s.preload_free
     settle, floor1, tau1_iter, w1_iter = s.settle_left, s.settle_floor, s.secant_tau1, s.secant_w1
     load_before, settled_run = s.load_prev, s.settled_run
     h, g1, g2 = c.period, c.g1, c.g2
@@ -354,6 +363,8 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
     wd1 = (w1 - w1_before) / h
 
     # Reset on the open stops (App. B).
+    if slip > 0.0:
+        preload_free = 1.0  # the pinion has unscrewed: screwing home, it sets the preload anew
     if (q1 <= c.q1_open + c.open_stop_tolerance and q2 <= c.q2_open + c.open_stop_tolerance and slip == 0.0
             and torque < 0.0 and abs(omega_new) <= c.stall_speed):
         was_reset = dwell >= c.reset_dwell - 1e-12
@@ -363,13 +374,16 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
             if not was_reset:  # this stay has just become a reset: its calibration error
                 reset_count += 1.0
                 reset_error = reset_calibration_error(c.calibration_error_std, c.calibration_seed, int(reset_count))
-            tau_break = reset_break_torque(c.calibration_k, torque_mean, reset_error)
+            pressed = reset_break_torque(c.calibration_k, torque_mean, reset_error)
+            tau_break = pressed if preload_free else max(tau_break, pressed)
     else:
+        if dwell >= c.reset_dwell - 1e-12:
+            preload_free = 0.0  # a reset has ended: a lighter press cannot unscrew the pinion
         dwell = torque_mean = 0.0
 
     return (ClutchState(w1, w2, wd1, wd2, theta, omega_new, mode, tau_break, slip, q1, q1_before, v1, v2,
                         dwell, torque_mean, settle, floor1, tau1_iter, w1_iter, load, settled_run,
-                        reset_count, reset_error),
+                        reset_count, reset_error, preload_free),
             tau1, tau2)
 
 
