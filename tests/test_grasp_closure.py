@@ -85,6 +85,32 @@ def test_fingertips_whose_line_leaves_the_friction_cones_do_not_close():
     assert not verdict["stable"] and "30.0° off" in verdict["reason"]
 
 
+def cube_turned_fingertips(palm_down: bool):
+    """The plant's contacts of a tip grasp of a 2 cm cube turned +7° about z_H from the
+    fingertips (a campaign trial): each pad touches its face with one end, 4.8 mm either
+    side of the pads' middle; the palm faces down (z_H = −z_W) or, with ``palm_down``
+    False, H = W."""
+    obs = fingertip_observation([None, (np.array([0.0448, 0.0097, 0.1136]), np.array([0.0, -0.998, 0.07])),
+                                 (np.array([0.0352, -0.0094, 0.1135]), np.array([0.0, 0.998, 0.069]))])
+    if palm_down:
+        obs.X_AH = np.diag([1.0, -1.0, -1.0, 1.0])  # H turned 180° about x from A (= W here)
+    return obs
+
+
+def test_a_rejected_antipodal_grasp_says_which_way_the_palm_should_turn():
+    # The faces are turned +7° about z_H: the palm should turn that way, which is about W's
+    # +z when H = W and about W's −z when the palm faces down (the top approach).
+    for palm_down, sign in ((False, 1), (True, -1)):
+        verdict = sensed_closure(setup("tip"), cube_turned_fingertips(palm_down))
+        assert not verdict["stable"] and "27.0° off" in verdict["reason"]
+        assert verdict["squaring_turn_sign"] == sign
+    # A line turned only in the flexion plane (contacts at different heights) says nothing.
+    obs = fingertip_observation([None, (np.array([0.04, 0.01, 0.115]), np.array([0.0, -1.0, 0.0])),
+                                 (np.array([0.04, -0.01, 0.105]), np.array([0.0, 1.0, 0.0]))])
+    verdict = sensed_closure(setup("tip"), obs)
+    assert not verdict["stable"] and verdict["squaring_turn_sign"] is None
+
+
 def test_a_fingertip_without_contact_fails_the_antipodal_test():
     obs = fingertip_observation([None, (np.array([0.04, 0.01, 0.11]), np.array([0.0, -1.0, 0.0])), None])
     verdict = sensed_closure(setup("tip"), obs)

@@ -38,6 +38,30 @@ def test_next_approach_grows_its_step_while_attempts_fail_alike():
     assert run.seq.approach_angle_deg == 40.0 + 10.0 + 20.0 + 40.0 + 45.0
 
 
+def test_next_approach_turns_the_way_a_rejected_closure_says_and_bisects_when_it_reverses():
+    run = Run("next_approach", setup=make_setup("tip", approach_angle_step_deg=5.0)).start(observe(0.0))
+    off = "antipodal soft fingertips: the line between them is {:.1f}° off the normals"
+
+    def rejected(attempt, sign):
+        run.seq.records += [failed(attempt, "closure", off.format(25.0 + attempt))]
+        run.seq.closure = {"stable": False, "squaring_turn_sign": sign}
+
+    rejected(1, -1)
+    assert run.step(observe(0.0)).detail == "attempt 2 at -5°, the way the fingertip contacts say the faces are turned"
+    rejected(2, -1)  # the same way again: the step grows as for any repeated failure
+    run.step(observe(0.0))
+    assert run.seq.approach_angle_deg == -15.0
+    rejected(3, 1)  # reversed: the faces lie between -5° and -15°
+    run.step(observe(0.0))
+    assert run.seq.approach_angle_deg == -10.0
+    rejected(4, -1)
+    run.step(observe(0.0))
+    assert run.seq.approach_angle_deg == -12.5
+    # A failure that is not a rejected closure turns by the program's step again.
+    run.seq.records += [failed(5, "flex", "the fingertips of finger_a and finger_b met each other")]
+    assert run.step(observe(0.0)).detail == "attempt 6 at -7.5°"
+
+
 def test_next_approach_fails_once_the_attempts_are_used_up():
     run = Run("next_approach", setup=make_setup(max_attempts=2))
     run.seq.attempt = 2

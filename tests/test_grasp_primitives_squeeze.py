@@ -41,7 +41,8 @@ def test_squeeze_drives_each_tendon_torque_to_what_closure_computed():
     assert run.step(observe(5.2, tendon_torque=[1.0, 1.1, 1.3])) is None  # still settling
     outcome = run.step(observe(5.31, tendon_torque=[0.98, 1.1, 1.27]))
     assert outcome.success
-    assert outcome.detail == "tendon torques [0.98, 1.1, 1.27] N·m (targets [1.0, 1.1, 1.3])"
+    assert outcome.detail == ("tendon torques [0.98, 1.1, 1.27] N·m (targets [1.0, 1.1, 1.3]); "
+                              "the worms hold the fingers there")
 
 
 def test_squeeze_without_a_closure_torque_uses_the_default_and_a_parameter_overrides_both():
@@ -52,12 +53,22 @@ def test_squeeze_without_a_closure_torque_uses_the_default_and_a_parameter_overr
     assert run.motors[:3] == (MotorCommand("force", 0.5),) * 3
 
 
-def test_a_fingertip_squeeze_leaves_the_thumb_alone():
+def test_a_fingertip_squeeze_leaves_the_thumb_alone_and_then_the_worms_hold_the_fingers():
     run = _squeeze("tip")
-    assert run.motors[0] == run.setup.initial_hand_command().motors[0]
+    thumb = run.setup.initial_hand_command().motors[0]
+    assert run.motors[0] == thumb
     assert [m.mode for m in run.motors[1:3]] == ["force", "force"]
-    outcome = run.step(observe(5.4, tendon_torque=[0.0, 1.2, 1.2]))
-    assert outcome.detail == "tendon torques [1.2, 1.2] N·m (targets [1.2, 1.2])"
+    outcome = run.step(observe(5.4, tendon_torque=[0.0, 1.2, 1.2], motor_angle=[0.0, 61.5, 62.25, 0.0]))
+    assert outcome.detail == "tendon torques [1.2, 1.2] N·m (targets [1.2, 1.2]); the worms hold the fingers there"
+    # Once settled, the squeezing motors stop where they are: position control at the
+    # motor angle measured then, so the non-backdrivable drive holds like a vise.
+    assert run.motors[:3] == (thumb, MotorCommand("position", 61.5), MotorCommand("position", 62.25))
+
+
+def test_an_enveloping_squeeze_also_ends_with_the_worms_holding_every_finger():
+    run = _squeeze(closure={"stable": True, "tendon_torque_Nm": [1.0, 1.1, 1.3]})
+    run.step(observe(5.4, tendon_torque=[1.0, 1.1, 1.3], motor_angle=[40.0, 41.0, 42.0, 0.0]))
+    assert run.motors[:3] == tuple(MotorCommand("position", a) for a in (40.0, 41.0, 42.0))
 
 
 def test_the_pinch_squeezes_with_the_palm_motor():

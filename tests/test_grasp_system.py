@@ -114,13 +114,16 @@ def test_a_can_beyond_the_arms_reach_fails_at_once_and_the_arm_never_moves():
 
 @pytest.fixture(scope="module")
 def regrasp():
-    """The irregular prism of Fig. 19 turned 84.6°, 2.9 cm further out and 2.1 cm to the
-    side (trial 28 of the standing-shape campaign of seed 0, with its seed): the first
-    approaches fail (closure rejects what flex sensed), a later one holds (Fig. 20's loop).
-    (The placement used before, trial 6, is now held at the first attempt.)"""
-    scenario = with_overrides(Scenario(), object={"name": "irregular_prism", "xy_m": [0.6492042117062029,
-                                                                                    -0.020804241344166925],
-                                                  "yaw_deg": 84.55820981045571}, seed=2131373154)
+    """The ellipse prism of Fig. 18 turned −76.4°, 0.6 cm further out and 1.9 cm to the
+    side (trial 19 of the standing-shape campaign of seed 0, with its seed): the first two
+    approaches fail (the thumb breaks away where its arrays sense nothing, and the closure
+    rejects what flex sensed), the third, at 15°, holds (Fig. 20's loop). (The placement
+    used before, the irregular prism of trial 28, now runs out of attempts: a finger's
+    τ_break no longer drops to nothing in the hold after a reset, and the groping went
+    another way.)"""
+    scenario = with_overrides(Scenario(), object={"name": "ellipse_prism", "xy_m": [0.6255506558636588,
+                                                                                  -0.019390152796507742],
+                                                  "yaw_deg": -76.40628076701387}, seed=306908949)
     return run_episode(scenario)
 
 

@@ -10,7 +10,7 @@ from hand_drake.station.scenario import SCENARIOS_DIR, load_scenario, scenario_f
 PACKAGE = Path(__file__).resolve().parents[1] / "hand_drake"
 
 
-@pytest.mark.parametrize("name", ["defaults", "everything"])
+@pytest.mark.parametrize("name", sorted(p.stem for p in SCENARIOS_DIR.glob("*.yaml")))
 def test_shipped_scenarios_load(name):
     scenario = load_scenario(name)
     assert scenario.name == name

@@ -35,6 +35,18 @@ class GroundTruth:
     object_z: list = field(default_factory=list)
     max_contact_force: list = field(default_factory=list)
 
+    def slip_and_turn_since(self, t_start_s: float) -> tuple | None:
+        """``(slip m, turn rad)``: the largest displacement and rotation of the object
+        relative to the palm from the first sample at or after ``t_start_s`` on (None
+        without such a sample)."""
+        window = [i for i, t in enumerate(self.times) if t >= t_start_s]
+        if not window:
+            return None
+        p0, R0 = self.p_HO_H[window[0]], self.R_HO[window[0]]
+        slip = max(float(np.linalg.norm(self.p_HO_H[i] - p0)) for i in window)
+        turn = max(_angle(R0.T @ self.R_HO[i]) for i in window)
+        return slip, turn
+
 
 @dataclass
 class EpisodeResult:
@@ -118,16 +130,13 @@ def _report(station, seq, truth: GroundTruth, sim_time: float, wall: float, *, f
     if truth.times:
         z = np.array(truth.object_z)
         lift_height = float(z[-1] - z[0])
-        if lift is not None:
-            window = [i for i, t in enumerate(truth.times) if t >= lift["t_start"]]
-            if window:
-                p0, R0 = truth.p_HO_H[window[0]], truth.R_HO[window[0]]
-                slip = max(float(np.linalg.norm(truth.p_HO_H[i] - p0)) for i in window)
-                turn = max(_angle(R0.T @ truth.R_HO[i]) for i in window)
-                if success and slip > SLIP_LIMIT_M:
-                    success, reason = False, f"object slipped {slip * 1e3:.1f} mm relative to the palm"
-                elif success and turn > SLIP_LIMIT_RAD:
-                    success, reason = False, f"object turned {math.degrees(turn):.1f}° relative to the palm"
+        moved = None if lift is None else truth.slip_and_turn_since(lift["t_start"])
+        if moved is not None:
+            slip, turn = moved
+            if success and slip > SLIP_LIMIT_M:
+                success, reason = False, f"object slipped {slip * 1e3:.1f} mm relative to the palm"
+            elif success and turn > SLIP_LIMIT_RAD:
+                success, reason = False, f"object turned {math.degrees(turn):.1f}° relative to the palm"
         if success and lift_height < LIFT_REQUIRED_M:
             success, reason = False, f"object lifted only {lift_height * 100:.1f} cm"
     elif success:

@@ -30,6 +30,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 
@@ -162,12 +163,39 @@ def _antipodal_closure(setup, obs) -> dict:
     stable = bool(off <= cone)
     reason = (f"antipodal soft fingertips: the line between them is {np.degrees(off):.1f}° off the normals "
               f"({'within' if stable else 'outside'} the {np.degrees(cone):.1f}° friction cones of μ = {ASSUMED_FRICTION})")
-    return _verdict(stable, reason, "antipodal", [setup.squeeze_tendon_torque_Nm] * 3 if stable else None)
+    verdict = _verdict(stable, reason, "antipodal", [setup.squeeze_tendon_torque_Nm] * 3 if stable else None)
+    if not stable:
+        verdict["squaring_turn_sign"] = _squaring_turn_sign(setup, obs, n1 - n2, line)
+    return verdict
+
+
+# Choice: a line turned less than this (deg) about W's z from the fingertips' opposition
+# says nothing of which way the faces are turned.
+SQUARING_MIN_TURN_DEG = 1.0
+
+
+def _squaring_turn_sign(setup, obs, opposition_H, line_H) -> int | None:
+    """Which way (+1: about W's +z, i.e. a larger top-approach angle; −1 the other way) a
+    turn of the palm would square two parallel faces with the fingertips; None if the
+    contacts do not say.
+
+    A fingertip's curved pad closing on a face turned by θ (about the palm normal) from the
+    pad's axis first touches it with the end of the pad that trails the turn, and the
+    opposite fingertip the opposite face with its other end: the line between the two
+    contacts is turned from the fingertips' opposition (their sensed, radial normals) the
+    other way, by about atan(pad width / object width) whatever θ ≠ 0 is. So the contacts
+    tell the sign of θ, not its size, and turning the palm against the line's turn squares
+    the faces (in the plant's contacts of a tip grasp of a cube turned +7°: finger a's
+    contact 4.8 mm one way along the pad, finger b's 4.8 mm the other, the line 27° off)."""
+    R_WH = (np.asarray(setup.X_WA) @ obs.X_AH)[:3, :3]
+    a, line = (R_WH @ opposition_H)[:2], (R_WH @ line_H)[:2]
+    line_turn = math.atan2(a[0] * line[1] - a[1] * line[0], a @ line)
+    if abs(math.degrees(line_turn)) < SQUARING_MIN_TURN_DEG:
+        return None
+    return -1 if line_turn > 0 else 1
 
 
 def _hook_closure(setup, obs) -> dict:
-    import math
-
     R_WH = (np.asarray(setup.X_WA) @ obs.X_AH)[:3, :3]
     for i, use in enumerate(setup.behaviour.flex_fingers):
         if not use:
@@ -196,8 +224,6 @@ def _palmar_normal_H(setup, obs, finger: int, link: int) -> np.ndarray:
 
 
 def _pinch_closure(setup, obs) -> dict:
-    import math
-
     meet = setup.palm_angle_rad
     if obs.palm_angle >= meet - setup.settings.pinch_empty_margin_rad:
         return _verdict(False, f"the pinch closed to ψ = {math.degrees(obs.palm_angle):.1f}° on nothing", "pinch")

@@ -67,6 +67,9 @@ class SequencerState:
     near_depth_m: float | None = None
     palm_met_object: bool = True  # the last reach to palm contact ended on it
     closure: dict | None = None  # the last closure verdict
+    # The last approach-angle step (deg) made the way a rejected closure's contacts said
+    # (program_flow.NextApproach); None before any.
+    taught_turn_deg: float | None = None
     contact_points_H: list = field(default_factory=list)  # sensed contacts of every attempt
     records: list = field(default_factory=list)
     finished: bool = False

@@ -147,10 +147,11 @@ class Supervisor(LeafSystem):
 
     # --- the periodic update --------------------------------------------------------
     def _update(self, context, state):
-        seq = context.get_abstract_state(int(self._seq_index)).get_value().clone()
+        # ``state`` holds Drake's deep copy of the context's (an unrestricted update starts
+        # from one), so the tick runs on that copy in place: no copy of our own.
+        seq = state.get_mutable_abstract_state(int(self._seq_index)).get_value()
         obs = self.observe(context)
         self.sequencer.tick(seq, obs)
-        state.get_mutable_abstract_state(int(self._seq_index)).set_value(seq)
         state.get_mutable_abstract_state(int(self._arm_index)).set_value(seq.arm_command)
         mode, setpoint = seq.hand_command.servo_vectors()
         state.get_mutable_discrete_state(int(self._mode_index)).set_value(mode)

@@ -165,11 +165,13 @@ def apply_hand_faults(builder, scenario, hand_systems) -> dict:
     return added
 
 
-def apply_faults(builder, scenario, *, plant, secondary_sensors, object_body, hand_faults=None) -> dict:
+def apply_faults(builder, scenario, *, plant, secondary_sensors, object_body, hand_faults=None,
+                 applied_force_input=None) -> dict:
     """Splices the station-level faults of ``scenario.faults`` into the station being built
     (call after every connection, before exporting): the dead palm array between the
     ``secondary_sensors`` sub-diagram (its ``hand_palm_tactile.*`` outputs) and whatever
-    reads them, and the knock on ``plant``. Returns every inserted system by fault name,
+    reads them, and the knock on ``plant`` (through ``applied_force_input`` when another
+    system already feeds the plant's applied forces). Returns every inserted system by fault name,
     those of the hand's sub-diagram (``hand_faults``, from :func:`apply_hand_faults`)
     included."""
     from pydrake.systems.primitives import ConstantVectorSource
@@ -192,6 +194,6 @@ def apply_faults(builder, scenario, *, plant, secondary_sensors, object_body, ha
         knock = builder.AddNamedSystem("fault_knock_object", ObjectKnock(
             object_body.index(), impulse_Ns=faults.knock_impulse_Ns,
             start_s=_on_plant_step(faults.knock_object_at_s, step), duration_s=duration))
-        builder.Connect(knock.get_output_port(), plant.get_applied_spatial_force_input_port())
+        builder.Connect(knock.get_output_port(), applied_force_input or plant.get_applied_spatial_force_input_port())
         added["knock_object"] = knock
     return added

@@ -36,6 +36,37 @@ def _table_geometry(plant, scenario, friction):
     add_floor(plant, friction)
 
 
+# The single post's flat top touches what rests on it at this many points on its rim,
+# each the top of a sphere of this radius (m) centred on the rim.
+POST_RIM_POINTS = 12
+POST_RIM_BUMP_RADIUS_M = 0.0005
+
+
+def _single_post_collision(plant, X_WS, stand, friction) -> None:
+    """The single post's collision geometry (its visual is the whole cylinder, centred at
+    ``X_WS``): the cylinder a millimetre short, under ``POST_RIM_POINTS`` spheres whose
+    tops are its top face, centred on its rim.
+
+    Point contact touches a flat face on a flat cylinder top at one point, which resists
+    no twist about the vertical: a cube let go on such a post kept turning at 4–5°/s for
+    seconds, and a regrasp then met it 20° further round. Two flat faces are never flat
+    to each other to a hair, so a face on a post rests on the post's rim and resists a
+    twist up to μ·N·r; the points on the rim also keep the support as wide as the post
+    (twelve: a polygon whose sides are within 3.5 % of the rim)."""
+    from pydrake.geometry import Cylinder, Sphere
+    from pydrake.math import RigidTransform
+
+    r, h, bump = stand.post_radius_m, stand.height_m, POST_RIM_BUMP_RADIUS_M
+    base = np.asarray(X_WS.translation()) - [0.0, 0.0, h / 2.0]
+    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(base + [0.0, 0.0, (h - 2.0 * bump) / 2.0]),
+                                    Cylinder(r, h - 2.0 * bump), "stand_collision_0", friction)
+    for k in range(POST_RIM_POINTS):
+        a = 2.0 * np.pi * k / POST_RIM_POINTS
+        centre = base + [r * np.cos(a), r * np.sin(a), h - bump]
+        plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(centre), Sphere(bump),
+                                        f"stand_collision_0_rim_{k}", friction)
+
+
 def support_height_W(scenario, spec) -> float:
     """z in W of the surface the object rests on (table top, or the stand's top)."""
     top = scenario.table.top_center_xyz_m[2]
@@ -84,7 +115,10 @@ def add_station_plant(builder, scenario: Scenario, spec, mode: str) -> StationPl
         for i, (dx, dy) in enumerate(spec.stand.post_offsets_m()):
             X_WS = RigidTransform([o.xy_m[0] + dx, o.xy_m[1] + dy, top + h / 2.0])
             post = Cylinder(spec.stand.post_radius_m, h)
-            plant.RegisterCollisionGeometry(plant.world_body(), X_WS, post, f"stand_collision_{i}", friction)
+            if spec.stand.kind == "post":
+                _single_post_collision(plant, X_WS, spec.stand, friction)
+            else:
+                plant.RegisterCollisionGeometry(plant.world_body(), X_WS, post, f"stand_collision_{i}", friction)
             plant.RegisterVisualGeometry(plant.world_body(), X_WS, post, f"stand_visual_{i}",
                                          np.array([0.4, 0.4, 0.42, 1.0]))
     if o.present:

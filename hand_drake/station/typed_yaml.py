@@ -57,8 +57,11 @@ def to_data(obj):
 def _type_name(tp) -> str:
     origin = typing.get_origin(tp)
     if origin is typing.Union:
-        args = [a for a in typing.get_args(tp) if a is not type(None)]
-        return " or ".join(_type_name(a) for a in args) + " or null"
+        args = typing.get_args(tp)
+        names = " or ".join(_type_name(a) for a in args if a is not type(None))
+        return names + (" or null" if type(None) in args else "")
+    if tp is bool:
+        return "true or false"
     if origin in (tuple, list):
         args = typing.get_args(tp)
         inner = _type_name(args[0]) if args else "value"

@@ -42,10 +42,25 @@ def repeats_in_a_row(seq, attempt: int) -> int:
     return count
 
 
+def taught_turn_sign(seq) -> int | None:
+    """The way (±1, about W's z) the current attempt's contacts say the palm should turn:
+    its closure was rejected and said which way would square the faces with the
+    fingertips (closure._squaring_turn_sign); None otherwise."""
+    kind = failure_kind(seq, seq.attempt)
+    if kind is None or not kind.startswith("closure:") or seq.closure is None:
+        return None
+    return seq.closure.get("squaring_turn_sign")
+
+
 class NextApproach(Primitive):
     """Approach angle += the program's step (Figs. 21–22: 5°), times ``repeat_growth`` for
     each earlier attempt in a row that failed as this one did (at most ``max_step_deg``);
-    fails once the attempt limit is reached."""
+    fails once the attempt limit is reached.
+
+    When the rejected closure said which way the palm should turn (:func:`taught_turn_sign`)
+    the step goes that way instead of the program's; when that way reverses the last such
+    step, the faces lie between the last two angles, and the step is half the last one
+    back (a bisection on the sign the contacts give)."""
 
     name = "next_approach"
     instant = True
@@ -57,9 +72,15 @@ class NextApproach(Primitive):
         base = setup.approach_angle_step_deg
         grown = base * self.settings.repeat_growth ** repeats_in_a_row(seq, seq.attempt)
         step = math.copysign(min(abs(grown), self.settings.max_step_deg), base) if base else 0.0
+        taught = taught_turn_sign(seq) if step else None
+        if taught is not None:
+            last = seq.taught_turn_deg
+            step = taught * (abs(last) / 2.0 if last is not None and last * taught < 0 else abs(step))
+            seq.taught_turn_deg = step
         seq.attempt += 1
         seq.approach_angle_deg += step
-        return Outcome(True, f"attempt {seq.attempt} at {seq.approach_angle_deg:g}°")
+        why = "" if taught is None else ", the way the fingertip contacts say the faces are turned"
+        return Outcome(True, f"attempt {seq.attempt} at {seq.approach_angle_deg:g}°{why}")
 
 
 class Goto(Primitive):

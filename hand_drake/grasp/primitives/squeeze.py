@@ -46,7 +46,7 @@ class TendonSqueeze:
         seq.hand_command = seq.hand_command.with_fingers(commands)
         return SqueezeMemory(taus.tolist())
 
-    def done(self, setup, memory: SqueezeMemory, obs) -> Outcome:
+    def done(self, seq, setup, memory: SqueezeMemory, obs) -> Outcome:
         fingers = [i for i, use in enumerate(setup.behaviour.flex_fingers) if use]
         return Outcome(True, f"tendon torques {obs.tendon_torque[fingers].round(3).tolist()} N·m "
                              f"(targets {np.round(np.asarray(memory.tau_Nm)[fingers], 3).tolist()})")
@@ -60,7 +60,7 @@ class PalmSqueeze(TendonSqueeze):
         seq.hand_command = seq.hand_command.with_motor(3, MotorCommand("force", setup.settings.pinch_motor_torque_Nm))
         return memory
 
-    def done(self, setup, memory, obs):
+    def done(self, seq, setup, memory, obs):
         return Outcome(True, f"the palm motor presses the pinch with {setup.settings.pinch_motor_torque_Nm:g} N·m")
 
 
@@ -70,11 +70,28 @@ class NoSqueeze:
     def start(self, seq, setup, params, obs):
         return SqueezeMemory([0.0, 0.0, 0.0])
 
-    def done(self, setup, memory, obs):
+    def done(self, seq, setup, memory, obs):
         return Outcome(True, "a passive hook: nothing to squeeze")
 
 
-SQUEEZE_BY_GRIP = {"envelop": TendonSqueeze(), "fingertip": TendonSqueeze(), "hook": NoSqueeze(),
+class ViseSqueeze(TendonSqueeze):
+    """The fingers squeeze in force control, then the motors stop where the squeeze left
+    them and the non-backdrivable worms hold the fingers: "because the fingers are not
+    backdrivable, fingers will conform to object shape and hold on like a vise" (App. B).
+    Left in force control, a finger yields to whatever load the lift adds: opposed
+    fingertips have no stiffness along the line between them (a 2 cm cube rolled 8–14° on
+    the tips), and a wrapped prism turning in the wrap as the lift begins pushes a
+    finger open until it loses contact."""
+
+    def done(self, seq, setup, memory, obs):
+        outcome = super().done(seq, setup, memory, obs)
+        seq.hand_command = seq.hand_command.with_fingers(
+            [MotorCommand("position", float(obs.motor_angle[i])) if use else seq.hand_command.motors[i]
+             for i, use in enumerate(setup.behaviour.flex_fingers)])
+        return Outcome(True, f"{outcome.detail}; the worms hold the fingers there")
+
+
+SQUEEZE_BY_GRIP = {"envelop": ViseSqueeze(), "fingertip": ViseSqueeze(), "hook": NoSqueeze(),
                    "lateral_pinch": PalmSqueeze()}
 
 
@@ -93,4 +110,4 @@ class Squeeze(Primitive):
     def step(self, seq, setup, params, memory, obs):
         if elapsed(seq, obs) < setup.settings.squeeze_settle_s:
             return None
-        return SQUEEZE_BY_GRIP[setup.behaviour.grip].done(setup, memory, obs)
+        return SQUEEZE_BY_GRIP[setup.behaviour.grip].done(seq, setup, memory, obs)
