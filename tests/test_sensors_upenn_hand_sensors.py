@@ -127,3 +127,31 @@ def test_whole_set_responds_only_where_touched():
     for name in set(systems) - touched:
         for port in range(systems[name].num_output_ports()):
             assert not out(name, systems[name].get_output_port(port).get_name()).any(), name
+
+
+def test_the_whole_set_reads_the_contact_results_once_per_sample():
+    # One ContactDigester feeds all 13 sensors: a sample instant reads the plant's point
+    # pairs once, not once per sensor (issue 13).
+    from hand_drake.sensors.contact_forces import ContactDigest, ContactDigester
+
+    builder, plant, scene_graph, balls = _stand_in_hand()
+    systems = hand_sensors.add_upenn_hand_sensors(builder, plant, scene_graph)
+    digesters = [s for s in builder.GetSystems() if isinstance(s, ContactDigester)]
+    assert len(digesters) == 1
+    made = []
+    original = ContactDigest.__init__
+
+    def counting(self, contact_results=None):
+        made.append(contact_results is not None)
+        original(self, contact_results)
+
+    ContactDigest.__init__ = counting
+    try:
+        simulator = Simulator(builder.Build())
+        plant_context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+        plant.SetFreeBodyPose(plant_context, balls["palm_ball"][0], RigidTransform([0.015, -0.01, 0.0042]))
+        simulator.AdvanceTo(0.1)  # samples at 0, 28, 56 and 84 ms
+    finally:
+        ContactDigest.__init__ = original
+    assert len(systems) == 13
+    assert sum(made) == 4

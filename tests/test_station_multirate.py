@@ -55,11 +55,13 @@ def _expected_schedule(scenario, clocks=None):
         return {"hand_drives_and_sensors sample": tick("hand_sensors"), "hand_servo": tick("hand_servo"),
                 "hand_drives_and_sensors": (h, h / 2.0), "puma_controller": tick("puma_controller"),
                 "supervisor": tick("supervisor"), "_tactile": tick("secondary_sensors"),
-                "_tip_ft": tick("secondary_sensors")}
+                "_tip_ft": tick("secondary_sensors"), "contact_digester": tick("secondary_sensors")}
     servo, arm, supervisor = r.hand_servo_period_s, r.puma_controller_period_s, r.supervisor_period_s
     return {"hand_drives_and_sensors sample": (servo, 0.0),  # the encoders, potentiometers, tendon sensors
             "hand_servo": (servo, servo / 2.0), "hand_drives_and_sensors": (h, h / 2.0), "puma_controller": (arm, 0.0),
-            "supervisor": (supervisor, 0.0), "_tactile": (supervisor, 0.0), "_tip_ft": (supervisor, 0.0)}
+            "supervisor": (supervisor, 0.0), "_tactile": (supervisor, 0.0), "_tip_ft": (supervisor, 0.0),
+            # Not an event: the sensors' contact digest, computed when they sample.
+            "contact_digester": (supervisor, 0.0)}
 
 
 def _schedule_of(name, schedule):

@@ -83,7 +83,7 @@ class _Imperfection:
         if self.noise_std > 0.0:
             values = values + self._noise.normal(sample_index, self.noise_std, values.size)
         if self.resolution > 0.0:
-            values = np.round(values / self.resolution) * self.resolution
+            values = np.rint(values / self.resolution) * self.resolution  # np.round(x) is rint, at half the cost
         return values
 
 

@@ -4,7 +4,8 @@
 the servoing of the hand and are therefore read by the VAXstation, to be used in the
 higher-level planning" (App. C): so each sensor here is a LeafSystem that samples the
 plant's contact results once per supervisor period (28 ms by default) and holds its
-reading in discrete state.
+reading in discrete state. The results reach the sensors as a ``ContactDigest``, read once
+for all of them by a ``ContactDigester``.
 
 * :mod:`~hand_drake.sensors.tactile_array`: a taxel grid on a flat or cylindrical patch;
   outputs a pressure image, the sensed normal force, a contact flag and the centre of
@@ -17,7 +18,7 @@ reading in discrete state.
 
 Underneath: :mod:`~hand_drake.sensors.taxel_grid` (grid geometry and pressure model, pure
 numpy), :mod:`~hand_drake.sensors.contact_forces` (forces on given geometries from
-ContactResults, point and hydroelastic) and :mod:`~hand_drake.sensors.attachment`
+ContactResults, point and hydroelastic; the digest and its digester) and :mod:`~hand_drake.sensors.attachment`
 (resolving frame and geometry names in a plant; ``add_sensor`` wires a sensor to it).
 
 The sensors are generic: a configuration names the frame that carries the sensor and the

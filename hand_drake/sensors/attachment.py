@@ -18,6 +18,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.tree import ModelInstanceIndex
 
 from hand_drake.errors import InputError
+from hand_drake.sensors.contact_forces import add_contact_digester
 
 _SCOPE = "::"
 
@@ -150,10 +151,15 @@ def attach(plant, scene_graph, frame_name, geometry_names=(), body_names=(), geo
     return Attachment(int(frame.body().index()), X_BK, ids)
 
 
-def add_sensor(builder, plant, sensor):
+def add_sensor(builder, plant, sensor, contact_digest=None):
     """Adds ``sensor`` (a TactileArray or FingertipForceTorque) to ``builder`` and connects
-    its ``contact_results`` and ``body_poses`` inputs to ``plant``. Returns the sensor."""
+    its ``body_poses`` input to ``plant`` and its ``contact_digest`` input to the output
+    port ``contact_digest`` (a :class:`~hand_drake.sensors.contact_forces.ContactDigester`'s,
+    so that sensors can share one; None: a digester of the sensor's own, fed by the
+    plant's contact results). Returns the sensor."""
     builder.AddSystem(sensor)
-    builder.Connect(plant.get_contact_results_output_port(), sensor.GetInputPort("contact_results"))
+    if contact_digest is None:
+        contact_digest = add_contact_digester(builder, plant)
+    builder.Connect(contact_digest, sensor.GetInputPort("contact_digest"))
     builder.Connect(plant.get_body_poses_output_port(), sensor.GetInputPort("body_poses"))
     return sensor

@@ -17,14 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
 from hand_drake.errors import InputError
 from hand_drake.params.rates import MachineClock, Rates
 from hand_drake.sensors._validation import names_tuple, positive_float, require_name
 from hand_drake.sensors.attachment import attach
-from hand_drake.sensors.contact_forces import sensed_wrench
+from hand_drake.sensors.contact_forces import ContactDigest, geometry_id_values
 from hand_drake.sensors.imperfections import ForceTorqueNoise
 
 
@@ -51,9 +50,12 @@ class FingertipForceTorque(LeafSystem):
 
     Input ports:
 
-    * ``contact_results`` (abstract ContactResults): ``plant.get_contact_results_output_port()``;
-      with sampled output ports it reports the previous plant step, with live ones (the
-      station's choice) the contact of the state the plant is in.
+    * ``contact_digest`` (abstract :class:`~hand_drake.sensors.contact_forces.ContactDigest`):
+      the plant's contact results read once for every sensor, from a
+      :class:`~hand_drake.sensors.contact_forces.ContactDigester` fed by
+      ``plant.get_contact_results_output_port()`` (:func:`~hand_drake.sensors.attachment.add_sensor`
+      wires one); with sampled output ports it reports the previous plant step, with
+      live ones the contact of the state the plant is in.
     * ``body_poses`` (abstract list of RigidTransform X_WB, indexed by BodyIndex):
       ``plant.get_body_poses_output_port()``.
 
@@ -86,8 +88,9 @@ class FingertipForceTorque(LeafSystem):
                                  config.body_names, geometry_ids, sensor_name=config.name)
         self.set_name(config.name)
 
-        self._contact_results_port = self.DeclareAbstractInputPort(
-            "contact_results", AbstractValue.Make(ContactResults()))
+        self._sensed_ids = geometry_id_values(self.attachment.geometry_ids)
+        self._contact_digest_port = self.DeclareAbstractInputPort(
+            "contact_digest", AbstractValue.Make(ContactDigest()))
         self._body_poses_port = self.DeclareAbstractInputPort(
             "body_poses", AbstractValue.Make([RigidTransform()]))
         self._force_state = self.DeclareDiscreteState(3)
@@ -104,8 +107,7 @@ class FingertipForceTorque(LeafSystem):
     def compute_wrench_S(self, context) -> tuple[np.ndarray, np.ndarray]:
         """``(f_S, m_So_S)`` of the inputs now (what the next update will store)."""
         X_WS = self.X_WS(context)
-        m_W, f_W = sensed_wrench(self._contact_results_port.Eval(context), self.attachment.geometry_ids,
-                                 X_WS.translation())
+        m_W, f_W = self._contact_digest_port.Eval(context).wrench(self._sensed_ids, X_WS.translation())
         R_SW = X_WS.rotation().matrix().T
         return R_SW @ f_W, R_SW @ m_W
 

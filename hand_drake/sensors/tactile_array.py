@@ -19,14 +19,13 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
-from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.params.rates import MachineClock, Rates
 from hand_drake.sensors._validation import finite_triple, names_tuple, positive_float, positive_int, require_name
 from hand_drake.sensors.attachment import attach
-from hand_drake.sensors.contact_forces import sensed_point_forces
+from hand_drake.sensors.contact_forces import ContactDigest, geometry_id_values
 from hand_drake.sensors.imperfections import TaxelImperfection
 from hand_drake.sensors.taxel_grid import TaxelGrid
 from hand_drake.units import MM
@@ -118,9 +117,12 @@ class TactileArray(LeafSystem):
 
     Input ports:
 
-    * ``contact_results`` (abstract ContactResults): ``plant.get_contact_results_output_port()``;
-      with sampled output ports it reports the previous plant step, with live ones (the
-      station's choice) the contact of the state the plant is in.
+    * ``contact_digest`` (abstract :class:`~hand_drake.sensors.contact_forces.ContactDigest`):
+      the plant's contact results read once for every sensor, from a
+      :class:`~hand_drake.sensors.contact_forces.ContactDigester` fed by
+      ``plant.get_contact_results_output_port()`` (:func:`~hand_drake.sensors.attachment.add_sensor`
+      wires one); with sampled output ports it reports the previous plant step, with
+      live ones the contact of the state the plant is in.
     * ``body_poses`` (abstract list of RigidTransform X_WB, indexed by BodyIndex):
       ``plant.get_body_poses_output_port()``.
 
@@ -162,8 +164,9 @@ class TactileArray(LeafSystem):
                                  config.body_names, geometry_ids, sensor_name=config.name, X_FK=X_FK)
         self.set_name(config.name)
 
-        self._contact_results_port = self.DeclareAbstractInputPort(
-            "contact_results", AbstractValue.Make(ContactResults()))
+        self._sensed_ids = geometry_id_values(self.attachment.geometry_ids)
+        self._contact_digest_port = self.DeclareAbstractInputPort(
+            "contact_digest", AbstractValue.Make(ContactDigest()))
         self._body_poses_port = self.DeclareAbstractInputPort(
             "body_poses", AbstractValue.Make([RigidTransform()]))
 
@@ -185,7 +188,7 @@ class TactileArray(LeafSystem):
     def compute_image_Pa(self, context) -> np.ndarray:
         """The pressure image (rows, cols), Pa, of the inputs now (what the next update
         will store)."""
-        p_WC, f_W = sensed_point_forces(self._contact_results_port.Eval(context), self.attachment.geometry_ids)
+        p_WC, f_W = self._contact_digest_port.Eval(context).point_forces(self._sensed_ids)
         if p_WC.shape[0] == 0:
             return np.zeros(self.grid.shape)
         X_KW = self.X_WK(context).inverse()

@@ -43,6 +43,7 @@ import math
 from hand_drake.params.rates import Rates
 from hand_drake.params.upenn_hand import FINGERS, FingerGeometry, check_finger
 from hand_drake.sensors.attachment import add_sensor
+from hand_drake.sensors.contact_forces import ContactDigester, add_contact_digester
 from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque, ForceTorqueSensorConfig
 from hand_drake.sensors.imperfections import ForceTorqueNoise, TaxelImperfection
 from hand_drake.sensors.tactile_array import TactileArray, TactileArrayConfig
@@ -140,15 +141,18 @@ def add_upenn_hand_sensors(builder, plant, scene_graph, *, model_instance: str |
     sensors += [FingertipForceTorque(plant, scene_graph, config, period_s=period, noise=force_torque_noise,
                                      clock=clock) for config in force_torque_sensors(model_instance, fingers)]
     if diagram_name is None:
-        return {sensor.config.name: add_sensor(builder, plant, sensor) for sensor in sensors}
+        digest = add_contact_digester(builder, plant)
+        return {sensor.config.name: add_sensor(builder, plant, sensor, digest) for sensor in sensors}
     inner = DiagramBuilder()
+    digester = inner.AddNamedSystem("contact_digester", ContactDigester())  # one read for all sensors
+    inner.ExportInput(digester.get_input_port(), "contact_results")
     for i, sensor in enumerate(sensors):
         inner.AddSystem(sensor)
-        for port in ("contact_results", "body_poses"):
-            if i == 0:
-                inner.ExportInput(sensor.GetInputPort(port), port)
-            else:
-                inner.ConnectInput(port, sensor.GetInputPort(port))
+        inner.Connect(digester.get_output_port(), sensor.GetInputPort("contact_digest"))
+        if i == 0:
+            inner.ExportInput(sensor.GetInputPort("body_poses"), "body_poses")
+        else:
+            inner.ConnectInput("body_poses", sensor.GetInputPort("body_poses"))
         for k in range(sensor.num_output_ports()):
             port = sensor.get_output_port(k)
             inner.ExportOutput(port, f"{sensor.config.name}.{port.get_name()}")
