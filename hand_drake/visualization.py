@@ -74,8 +74,11 @@ def meshcat_for_cli(live: bool, recording: bool, *, host: str = DEFAULT_MESHCAT_
     return meshcat
 
 
-def add_meshcat_visualizer(builder, scene_graph, meshcat, *, show_contacts_plant=None):
-    """Adds illustration (and, given a plant, contact-force arrows) to ``meshcat``.
+def add_meshcat_visualizer(builder, scene_graph, meshcat, *, show_contacts_plant=None, publish_period_s=None):
+    """Adds illustration (and, given a plant, contact-force arrows) to ``meshcat``. The
+    illustration is published every ``publish_period_s`` of simulated time (None: Drake's
+    default, 1/64 s), the arrows as often but never more often than Drake's default for
+    them (1/32 s).
 
     Returns the ``MeshcatVisualizer`` so that a caller can record it.
     """
@@ -83,12 +86,15 @@ def add_meshcat_visualizer(builder, scene_graph, meshcat, *, show_contacts_plant
     from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
 
     params = MeshcatVisualizerParams(role=Role.kIllustration, prefix="illustration")
+    arrows = ContactVisualizerParams(newtons_per_meter=1000.0, newton_meters_per_meter=100.0, radius=0.002)
+    if publish_period_s is not None:
+        params.publish_period = publish_period_s
+        arrows.publish_period = max(arrows.publish_period, publish_period_s)
     visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, params)
     if show_contacts_plant is not None:
         ContactVisualizer.AddToBuilder(
             builder, show_contacts_plant, meshcat,
-            # 1 cm of arrow per 10 N: the hand's contact forces (≈ 5–60 N) stay on screen.
-            ContactVisualizerParams(newtons_per_meter=1000.0, newton_meters_per_meter=100.0, radius=0.002),
+            arrows,  # 1 cm of arrow per 10 N: the hand's contact forces (≈ 5–60 N) stay on screen
         )
     return visualizer
 

@@ -1,28 +1,15 @@
-"""Opens Meshcat pages (live or static HTML) in a real headless Chromium via Playwright.
-
-Debian's ``chromium`` is used through ``executable_path`` (never ``playwright install``:
-nothing is downloaded). Flags: no sandbox (CI runs as root), software GL, and no background
-networking (the machine's network is closed).
+"""Opens Meshcat pages (live or static HTML) in a real headless Chromium via Playwright,
+launched as :mod:`hand_drake.headless_chromium` says (Debian's chromium, software GL).
 """
 
 from __future__ import annotations
 
 import io
-import shutil
 from dataclasses import dataclass
 
 import numpy as np
 
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-quic",
-    "--no-first-run", "--disable-background-networking", "--disable-component-update",
-    "--disable-sync",
-]
-
-
-def chromium_available() -> bool:
-    return shutil.which("chromium") is not None
+from hand_drake.headless_chromium import CHROMIUM, CHROMIUM_ARGS, chromium_available  # noqa: F401 (the tests' imports)
 
 
 @dataclass

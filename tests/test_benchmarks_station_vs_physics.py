@@ -18,6 +18,10 @@ def test_a_tiny_station_vs_physics_benchmark_writes_a_well_formed_report(tmp_pat
     assert report["sim_time_s"] == 0.02 and floor["steps"] == round(0.02 / report["plant_time_step_s"])
     assert station["wall_per_sim_s"] > 0 and floor["wall_per_sim_s"] > 0
     assert report["ratio"] == pytest.approx(station["wall_per_sim_s"] / floor["wall_per_sim_s"])
+    replayed = report["physics_replayed"]
+    assert "inputs replayed" in table and "equals the station's bit for bit" in table
+    assert replayed["identical"] and replayed["steps"] == floor["steps"]
+    assert replayed["ratio"] == pytest.approx(station["wall_per_sim_s"] / replayed["wall_per_sim_s"])
     # The program starts by planning the approach (instant); the clutch reset follows on
     # the next supervisor tick, at 28 ms.
     assert station["primitive_at_end"] == "plan", "the program starts with the approach plan"

@@ -2,14 +2,20 @@
 ``python -m hand_drake.benchmarks.profile [--duration 5] [--json PATH]``.
 
 Every hand_drake LeafSystem does its work in Python callbacks named ``_update`` (the
-periodic update; the PUMA controller's initialisation aside) or ``_sample`` (a second
-periodic update: the primary sensors' sampling in the hand's drives-and-sensors system).
+periodic update; the PUMA controller's initialisation aside), ``_sample`` (a second
+periodic update: the primary sensors' sampling in the hand's drives-and-sensors system),
+``_calc`` (an output computed when its inputs change: the sensors' contact digest) or
+``_output`` (the fingertips' torsional friction moments, in the grips that model them).
 Before the station is built, each class's callbacks are wrapped in a ``time.perf_counter``
 timer keyed by :func:`callback_name` (the system's name; `` sample`` appended for
 ``_sample``), so the table shows, per callback: calls, total wall time, mean per call and
 the share of the run. What the callbacks do not account for is the C++ side — the MultibodyPlant's
 discrete step (SAP), geometry queries, contact results, the Drake primitives (Multiplexer,
-MatrixGain, ZeroOrderHold, loggers) and the framework's event dispatch — and is listed as
+MatrixGain, ZeroOrderHold, loggers) and the framework's event dispatch. It is split in two
+rows: the plant's own steps, timed by replaying the run's plant inputs to the plant alone
+(:mod:`hand_drake.benchmarks.replayed_physics`, after the profiled run, bit for bit), and
+the rest (the framework, port evaluation, Python bindings). A scenario whose plant takes
+applied forces (the fingertip torsion of a tip grip) cannot be replayed: its C++ side stays
 one row.
 """
 
@@ -21,9 +27,13 @@ from collections import defaultdict
 from contextlib import contextmanager
 
 from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, format_table, machine, machine_line, positive
+from hand_drake.benchmarks.replayed_physics import replayed_physics_s_per_s
 from hand_drake.control.hand_servo import HandServo
 from hand_drake.control.puma_controller import PumaController
+from hand_drake.errors import InputError
 from hand_drake.grasp.supervisor import Supervisor
+from hand_drake.hand.soft_fingertip_torsion import SoftFingertipTorsion
+from hand_drake.sensors.contact_forces import ContactDigester
 from hand_drake.sensors.fingertip_force_torque import FingertipForceTorque
 from hand_drake.sensors.tactile_array import TactileArray
 from hand_drake.station import hand_systems
@@ -33,13 +43,14 @@ from hand_drake.station.scenario import Scenario, load_scenario
 
 def leaf_system_classes() -> list:
     """The hand_drake LeafSystem classes a station holds."""
-    classes = [HandServo, PumaController, Supervisor, FingertipForceTorque, TactileArray]
+    classes = [HandServo, PumaController, Supervisor, FingertipForceTorque, TactileArray, ContactDigester,
+               SoftFingertipTorsion]
     classes += [c for c in vars(hand_systems).values()
                 if isinstance(c, type) and hasattr(c, "_update") and c not in classes]
     return classes
 
 
-CALLBACKS = {"_update": "", "_sample": " sample"}  # callback -> suffix of its name
+CALLBACKS = {"_update": "", "_sample": " sample", "_calc": "", "_output": " output"}  # callback -> suffix of its name
 
 
 def callback_name(system, callback) -> str:
@@ -116,17 +127,29 @@ def run_benchmark(duration_s: float = 5.0, scenario=None) -> dict:
     systems = {name: dict(r, us_per_call=(r["seconds"] / r["calls"] * 1e6 if r["calls"] else 0.0),
                           share=r["seconds"] / wall, seconds_per_sim_s=r["seconds"] / duration_s)
                for name, r in sorted(rows.items(), key=lambda kv: -kv[1]["seconds"])}
+    try:
+        replay = replayed_physics_s_per_s(scenario, duration_s)
+    except InputError:  # the plant takes applied forces: not replayable
+        replay = None
+    plant_step = None if replay is None else {"seconds": replay["wall_time_s"], "identical": replay["identical"]}
     return {"machine": machine(), "scenario": scenario.name, "sim_time_s": duration_s, "wall_time_s": wall,
             "wall_per_sim_s": wall / duration_s, "python_callbacks_s": python,
-            "cpp_and_framework_s": wall - python, "systems": systems}
+            "cpp_and_framework_s": wall - python, "plant_step_replayed": plant_step, "systems": systems}
 
 
 def format_report(report: dict) -> str:
     rows = [(name, f"{r['systems']}", f"{r['calls']}", f"{r['us_per_call']:.1f}", f"{r['seconds']:.3f}",
              f"{100 * r['share']:.1f} %") for name, r in report["systems"].items()]
-    rest = report["cpp_and_framework_s"]
-    rows.append(("C++: plant step, geometry, primitives, dispatch", "", "", "", f"{rest:.3f}",
-                 f"{100 * rest / report['wall_time_s']:.1f} %"))
+    rest, wall = report["cpp_and_framework_s"], report["wall_time_s"]
+    plant = report["plant_step_replayed"]
+    if plant is None:
+        rows.append(("C++: plant step, geometry, primitives, dispatch", "", "", "", f"{rest:.3f}",
+                     f"{100 * rest / wall:.1f} %"))
+    else:
+        rows.append(("C++: plant step (its inputs replayed alone)", "", "", "", f"{plant['seconds']:.3f}",
+                     f"{100 * plant['seconds'] / wall:.1f} %"))
+        rows.append(("C++ and bindings: framework, ports, primitives", "", "", "", f"{rest - plant['seconds']:.3f}",
+                     f"{100 * (rest - plant['seconds']) / wall:.1f} %"))
     lines = [format_table(("system", "n", "calls", "µs/call", "s", "share"), rows),
              f"{report['sim_time_s']:g} s simulated in {report['wall_time_s']:.2f} s wall "
              f"({report['wall_per_sim_s']:.3f} s per simulated s); Python callbacks "

@@ -13,7 +13,12 @@
 * **physics floor**: the same plant (:func:`~hand_drake.station.station_plant.add_station_plant`)
   stepped over the same simulated time with constant inputs
   (:func:`~hand_drake.benchmarks.common.physics_floor_s_per_s`), at the reference plant step
-  (0.875 ms) and at the scenario's step (one measurement when they are the same).
+  (0.875 ms) and at the scenario's step (one measurement when they are the same);
+* **the episode's own physics**: the same plant at the scenario's step fed, step by step,
+  the inputs the station gave it in a second, recorded run
+  (:mod:`hand_drake.benchmarks.replayed_physics`; its final state must equal the station's
+  bit for bit). It solves the episode's contacts, which the constant-input floor never
+  meets.
 
 All run in this process, alternately, ``--repeat`` times; the table gives the medians of
 wall time per simulated second and the station's ratio to each floor (target: ≤ 1.5 against
@@ -28,6 +33,7 @@ from dataclasses import replace
 
 from hand_drake.benchmarks.common import (benchmark_main, benchmark_parser, format_table, machine, machine_line,
                                           physics_floors, positive)
+from hand_drake.benchmarks.replayed_physics import advance_like_an_episode, replayed_physics_s_per_s
 from hand_drake.station.builder import build_station
 from hand_drake.station.scenario import Scenario, load_scenario
 
@@ -37,27 +43,14 @@ TARGET_RATIO = 1.5
 def station_s_per_s(scenario, duration_s: float | None) -> dict:
     """Wall and CPU time of the full station per simulated second: its first ``duration_s``,
     or (None) the whole episode, advanced as :func:`~hand_drake.episode.runner.run_episode`
-    advances it (one supervisor period at a time, until the program finishes + 0.1 s or the
-    scenario's ``max_sim_time_s``) without the episode's ground-truth bookkeeping."""
+    advances it (:func:`~hand_drake.benchmarks.replayed_physics.advance_like_an_episode`)
+    without the episode's ground-truth bookkeeping."""
     station = build_station(scenario)
     simulator = station.create_simulator()
     simulator.Initialize()
-    supervisor_context = station.supervisor.GetMyContextFromRoot(simulator.get_context())
-    end = scenario.max_sim_time_s if duration_s is None else duration_s
-    period = scenario.rates.supervisor_period_s if duration_s is None else duration_s
-    t, finished_at = 0.0, None
     start, cpu_start = time.perf_counter(), time.process_time()
-    while t < end - 1e-9:
-        t = min(t + period, end)
-        simulator.AdvanceTo(t)
-        if duration_s is None:
-            if finished_at is None and station.supervisor.sequencer_state(supervisor_context).finished:
-                finished_at = t
-            if finished_at is not None and t >= finished_at + 0.1:
-                break
+    t, at_end = advance_like_an_episode(station, simulator, duration_s)
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
-    seq = station.supervisor.sequencer_state(supervisor_context)
-    at_end = seq.current_primitive if duration_s is not None else ("finished" if seq.finished else seq.current_primitive)
     return {"sim_time_s": t, "wall_time_s": wall, "wall_per_sim_s": wall / t, "cpu_per_sim_s": cpu / t,
             "primitive_at_end": at_end}
 
@@ -65,11 +58,12 @@ def station_s_per_s(scenario, duration_s: float | None) -> dict:
 def run_benchmark(duration_s: float | None = None, repeat: int = 3, scenario=None) -> dict:
     """``duration_s`` None: the whole episode; else the station's first ``duration_s``."""
     scenario = scenario or Scenario()
-    stations, floors = [], []
+    stations, floors, replays = [], [], []
     for _ in range(repeat):
         run = station_s_per_s(scenario, duration_s)
         stations.append(run)
         floors.append(physics_floors(scenario, run["sim_time_s"]))
+        replays.append(replayed_physics_s_per_s(scenario, duration_s))
     station = statistics.median(r["wall_per_sim_s"] for r in stations)
     station_cpu = statistics.median(r["cpu_per_sim_s"] for r in stations)
 
@@ -82,6 +76,8 @@ def run_benchmark(duration_s: float | None = None, repeat: int = 3, scenario=Non
                 "ratio": station / median, "cpu_per_sim_s": cpu, "cpu_ratio": station_cpu / cpu}
 
     reference, in_use = floor_of("reference"), floor_of("in_use")
+    replayed = statistics.median(r["wall_per_sim_s"] for r in replays)
+    replayed_cpu = statistics.median(r["cpu_per_sim_s"] for r in replays)
     return {
         "machine": machine(),
         "scenario": scenario.name,
@@ -95,6 +91,12 @@ def run_benchmark(duration_s: float | None = None, repeat: int = 3, scenario=Non
                     "primitive_at_end": stations[-1]["primitive_at_end"]},
         "physics_floor": in_use,  # at the step in use
         "physics_floor_reference": reference,  # at 0.875 ms
+        "physics_replayed": {"time_step_s": replays[-1]["time_step_s"], "wall_per_sim_s": replayed,
+                             "realtime_factor": 1.0 / replayed, "cpu_per_sim_s": replayed_cpu,
+                             "runs_wall_per_sim_s": [r["wall_per_sim_s"] for r in replays],
+                             "steps": replays[-1]["steps"], "ratio": station / replayed,
+                             "cpu_ratio": station_cpu / replayed_cpu,
+                             "identical": all(r["identical"] for r in replays)},
         "ratio": in_use["ratio"],
         "ratio_to_reference": reference["ratio"],
         "target_ratio": TARGET_RATIO,
@@ -118,13 +120,18 @@ def format_report(report: dict) -> str:
     if ref["time_step_s"] != f["time_step_s"]:
         rows.append(floor_row(ref, "reference"))
     rows.append(floor_row(f, "reference and in use" if ref["time_step_s"] == f["time_step_s"] else "in use"))
+    r = report["physics_replayed"]
+    rows.append((f"plant, the episode's inputs replayed, {ms(r['time_step_s'])}", f"{r['wall_per_sim_s']:.3f}",
+                 f"{r['realtime_factor']:.2f}×", f"{r['ratio']:.2f}", f"{r['cpu_per_sim_s']:.3f}",
+                 f"{r['cpu_ratio']:.2f}"))
     what = "the whole episode" if report["whole_episode"] else "the first"
     lines = [format_table(("what", "wall s per sim s", "real time", "station / this", "CPU s per sim s",
                            "station / this (CPU)"), rows),
              f"ratio station / physics at {ms(ref['time_step_s'])}: {report['ratio_to_reference']:.2f} (target ≤ "
              f"{report['target_ratio']:g}); {what} {report['sim_time_s']:g} s simulated, median of "
              f"{report['repeat']}, plant step in use {ms(report['plant_time_step_s'])}; the program was in "
-             f"{s['primitive_at_end']!r} at the end",
+             f"{s['primitive_at_end']!r} at the end; the replay's final state "
+             + ("equals the station's bit for bit" if r["identical"] else "DIFFERS from the station's"),
              machine_line(report["machine"])]
     return "\n".join(lines)
 

@@ -2,9 +2,10 @@
 buttons in the viewer (:mod:`hand_drake.episode.bench`), what the hand senses drawn on it.
 
 The URL is printed; the simulation advances in real time (``--realtime-rate``, 0 = as fast as
-it can) and the viewer keeps serving until Ctrl-C (or SIGTERM): the bench then stops within one
-supervisor period of simulation, even mid-primitive, prints one line and exits 0. Bad input is one line on stderr and exit
-status 2.
+it can; ``--publish-period`` spaces the viewer's frames for a browser without a GPU) and the
+viewer keeps serving until Ctrl-C (or SIGTERM): the bench then stops within one supervisor
+period of simulation, even mid-primitive, prints one line and exits 0. Bad input is one line
+on stderr and exit status 2.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ def add_arguments(parser):
     parser.add_argument("--mode", help="grasp mode: pinch, cylindrical, spherical, tip, hook")
     parser.add_argument("--realtime-rate", type=str, default="1", metavar="R",
                         help="simulated seconds per wall second (default 1; 0: as fast as it can)")
+    parser.add_argument("--publish-period", type=str, default=None, metavar="S",
+                        help="simulated seconds between the viewer's frames (default: the scenario's, 1/64 s; "
+                             "0.0625 lets a browser without a GPU keep up at real time)")
     add_host_argument(parser)
 
 
@@ -30,9 +34,10 @@ def run(args) -> int:
     from dataclasses import replace
 
     from hand_drake.cli.grasp import _check_object
-    from hand_drake.station.scenario import load_scenario, with_overrides
+    from hand_drake.station.scenario import check_publish_period_s, load_scenario, with_overrides
 
     rate = require_finite_in_range("--realtime-rate", args.realtime_rate, 0.0, 100.0)
+    period = None if args.publish_period is None else check_publish_period_s("--publish-period", args.publish_period)
     scenario = load_scenario(args.scenario)
     hand, obj = {}, {}
     if args.mode is not None:
@@ -41,7 +46,10 @@ def run(args) -> int:
         obj["name"] = args.object
     scenario = with_overrides(scenario, **{k: v for k, v in (("hand", hand), ("object", obj)) if v})
     _check_object(scenario)
-    scenario = replace(scenario, visualization=replace(scenario.visualization, show_hand_state=True))
+    viewer = replace(scenario.visualization, show_hand_state=True)
+    if period is not None:
+        viewer = replace(viewer, publish_period_s=period)
+    scenario = replace(scenario, visualization=viewer)
 
     from hand_drake.episode.bench import BenchSession
     from hand_drake.station.builder import build_station

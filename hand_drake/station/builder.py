@@ -48,6 +48,7 @@ from hand_drake.grasp.sequencer import Sequencer
 from hand_drake.grasp.setup import GraspSetup
 from hand_drake.grasp.supervisor import Supervisor
 from hand_drake.hand.breakaway_clutch import check_break_torque
+from hand_drake.hand.soft_fingertip_torsion import add_soft_fingertip_torsion
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.upenn_hand import UPennHandParams, grasp_mode_palm_angle
 from hand_drake.puma.named_poses import named_pose
@@ -125,12 +126,19 @@ def block_names(rates) -> dict:
     }
 
 
+def _soft_fingertip_torsion_on(setting, setup: GraspSetup) -> bool:
+    """Whether the station models the fingertips' torsional friction: ``plant.soft_fingertip_torsion``
+    true or false, or "fingertip_grips": when the mode grips the object by the fingertips."""
+    if setting == "fingertip_grips":
+        return setup.behaviour.grip == "fingertip"
+    return bool(setting)
+
+
 def build_station(scenario: Scenario, meshcat=None, *, operator: bool = False) -> Station:
     """Builds the station for ``scenario``; ``meshcat`` (a pydrake Meshcat) adds the viewer.
     ``operator`` (the bench): the supervisor runs the operator's program around the
     scenario's (:mod:`hand_drake.grasp.operator`) and the station exports its
     ``supervisor.operator_request`` input."""
-    from pydrake.geometry import MeshcatVisualizerParams
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
@@ -228,10 +236,13 @@ def build_station(scenario: Scenario, meshcat=None, *, operator: bool = False) -
         display = add_hand_state_display(
             builder, meshcat, plant=plant, sensors=sensors, sensor_block=sensor_block, hand_model=hand,
             hand_outputs=hs, supervisor=supervisor, program=program, sensor_period_s=scenario.rates.supervisor_period_s,
-            pose_period_s=MeshcatVisualizerParams().publish_period,
+            pose_period_s=scenario.visualization.publish_period_s,
             X_WL=label_pose_W(scenario.object.xy_m, scenario.table.top_center_xyz_m[2]))
+    torsion = (add_soft_fingertip_torsion(builder, plant, hand, object_body, hand_params)
+               if _soft_fingertip_torsion_on(scenario.plant.soft_fingertip_torsion, setup) else None)
     faults = apply_faults(builder, scenario, plant=plant, secondary_sensors=sensor_block, object_body=object_body,
-                          hand_faults=hand_systems.spliced)
+                          hand_faults=hand_systems.spliced,
+                          applied_force_input=None if torsion is None else torsion.GetInputPort("applied_spatial_force_in"))
     _export(builder, plant, puma, controller, hand_systems, supervisor)
     if operator:
         builder.ExportInput(supervisor.GetInputPort("operator_request"), "supervisor.operator_request")
@@ -246,7 +257,8 @@ def build_station(scenario: Scenario, meshcat=None, *, operator: bool = False) -
     if meshcat is not None:
         visualizer = add_meshcat_visualizer(
             builder, scene_graph, meshcat,
-            show_contacts_plant=plant if scenario.visualization.show_contact_forces else None)
+            show_contacts_plant=plant if scenario.visualization.show_contact_forces else None,
+            publish_period_s=scenario.visualization.publish_period_s)
     diagram = builder.Build()
     diagram.set_name("hand_drake_station")
     return Station(scenario=scenario, diagram=diagram, plant=plant, scene_graph=scene_graph, puma=puma, hand=hand,

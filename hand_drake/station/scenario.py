@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Literal, Optional
+from typing import Literal, Optional, Union
 
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.grasp.program import GraspProgram, Step, figure_20_program
@@ -56,6 +56,15 @@ class PlantConfig:
     # what the sensors see by one step: enough to change where a failed flex pushes an
     # object, and so the outcome of the next attempt (the regrasp system test).
     use_sampled_output_ports: bool = True
+    # The soft fingertips' torsional friction (hand_drake.hand.soft_fingertip_torsion),
+    # which point contact lacks: it stops a cube held between two fingertips swinging on
+    # the line between them. true: in every grasp; false: never; "fingertip_grips" (the
+    # default): in the grasps the fingertips alone hold (the tip mode, the spherical
+    # mode's precision grip of a small object), where nothing else resists a twist about
+    # the line between them. Choice: it costs one Python update per plant step (a third
+    # more wall time per grasp), and an enveloping grasp's many link contacts resist the
+    # twist without it.
+    soft_fingertip_torsion: Union[bool, Literal["fingertip_grips"]] = "fingertip_grips"
 
     def __post_init__(self):
         require_finite_in_range("plant.time_step_s", self.time_step_s, 1e-5, 0.01, unit="s")
@@ -163,6 +172,12 @@ class ArmConfig:
             raise InputError(f"arm.initial_pose must be one of {', '.join(NAMED_POSES)}; got {self.initial_pose!r}")
 
 
+def check_publish_period_s(name: str, value) -> float:
+    """``value`` as the viewer's frame period (s, 1 ms–1 s), or InputError naming ``name``
+    (the scenario's field and the CLI flags that override it)."""
+    return require_finite_in_range(name, value, 1e-3, 1.0, unit="s")
+
+
 @dataclass(frozen=True)
 class VisualizationConfig:
     meshcat: bool = False
@@ -171,6 +186,15 @@ class VisualizationConfig:
     # taxel pressures on the pads, the inferred clutch states, the running primitive. Only
     # with a Meshcat; publish-only, so it changes no simulation or report.
     show_hand_state: bool = False
+    # How often (simulated s) the viewer is sent the bodies', arrays' and contact arrows'
+    # poses, and a recording takes a frame: Drake's default, 64 Hz. Each publish is ≈ 32
+    # Meshcat messages. A browser drawing in software (no GPU) handled ≈ 600–1750 per
+    # second on the 2-core host, so a live view at real time keeps up there with 1/16 s
+    # (README, the bench; ``python -m hand_drake.benchmarks.viewer_lag``).
+    publish_period_s: float = 1.0 / 64.0
+
+    def __post_init__(self):
+        check_publish_period_s("visualization.publish_period_s", self.publish_period_s)
 
 
 @dataclass(frozen=True)
