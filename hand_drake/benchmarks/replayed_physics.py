@@ -27,33 +27,23 @@ import time
 
 import numpy as np
 
+from hand_drake.episode.runner import advance_episode
 from hand_drake.errors import InputError
 from hand_drake.station.builder import build_station
 from hand_drake.station.station_plant import add_station_plant
 
 
 def advance_like_an_episode(station, simulator, duration_s: float | None) -> tuple[float, str]:
-    """Advances ``simulator`` as :func:`~hand_drake.episode.runner.run_episode` does: one
-    supervisor period at a time until the program finishes, + 0.1 s, or the scenario's
-    ``max_sim_time_s``. With ``duration_s``, it runs exactly that long in one call instead.
-    Returns the simulated time reached (s) and the primitive running at the end
-    ("finished" once the program ended)."""
-    scenario = station.scenario
+    """Advances ``simulator`` as :func:`~hand_drake.episode.runner.run_episode` does
+    (:func:`~hand_drake.episode.runner.advance_episode`); with ``duration_s``, exactly that
+    long in one call instead. Returns the simulated time reached (s) and the primitive
+    running at the end ("finished" once the program ended)."""
+    if duration_s is None:
+        t, seq, _ = advance_episode(station, simulator)
+        return t, "finished" if seq.finished else seq.current_primitive
+    simulator.AdvanceTo(duration_s)
     supervisor_context = station.supervisor.GetMyContextFromRoot(simulator.get_context())
-    end = scenario.max_sim_time_s if duration_s is None else duration_s
-    period = scenario.rates.supervisor_period_s if duration_s is None else duration_s
-    t, finished_at = 0.0, None
-    while t < end - 1e-9:
-        t = min(t + period, end)
-        simulator.AdvanceTo(t)
-        if duration_s is None:
-            if finished_at is None and station.supervisor.sequencer_state(supervisor_context).finished:
-                finished_at = t
-            if finished_at is not None and t >= finished_at + 0.1:
-                break
-    seq = station.supervisor.sequencer_state(supervisor_context)
-    at_end = seq.current_primitive if duration_s is not None else ("finished" if seq.finished else seq.current_primitive)
-    return t, at_end
+    return duration_s, station.supervisor.sequencer_state(supervisor_context).current_primitive
 
 
 def _replayable_inputs(plant, plant_context) -> list:

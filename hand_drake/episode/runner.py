@@ -70,6 +70,34 @@ def _object_contact_force(station, plant_context, hand_bodies) -> float:
     return largest
 
 
+# The episode runs on this long after its program has finished (s): the object's last
+# samples show whether it stays held.
+AFTER_FINISH_S = 0.1
+
+
+def advance_episode(station, simulator, *, on_period=None) -> tuple:
+    """Advances ``simulator`` (initialized) one supervisor period at a time until the grasp
+    program has finished, plus ``AFTER_FINISH_S``, or the scenario's ``max_sim_time_s``;
+    ``on_period(t, sequencer_state)`` is called after each period. Returns the simulated
+    time reached (s), the sequencer state then, and whether the program finished."""
+    scenario = station.scenario
+    supervisor_context = station.supervisor.GetMyContextFromRoot(simulator.get_context())
+    period = scenario.rates.supervisor_period_s
+    t, finished_at = 0.0, None
+    seq = station.supervisor.sequencer_state(supervisor_context)
+    while t < scenario.max_sim_time_s - 1e-9:
+        t = min(t + period, scenario.max_sim_time_s)
+        simulator.AdvanceTo(t)
+        seq = station.supervisor.sequencer_state(supervisor_context)
+        if on_period is not None:
+            on_period(t, seq)
+        if seq.finished and finished_at is None:
+            finished_at = t
+        if finished_at is not None and t >= finished_at + AFTER_FINISH_S:
+            break
+    return t, seq, finished_at is not None
+
+
 def run_episode(scenario: Scenario, *, meshcat=None, record: bool = False, realtime_rate: float = 0.0,
                 progress=None) -> EpisodeResult:
     """Runs ``scenario``'s grasp program until it finishes (plus 0.1 s) or
@@ -82,21 +110,15 @@ def run_episode(scenario: Scenario, *, meshcat=None, record: bool = False, realt
     simulator.set_target_realtime_rate(realtime_rate)
     root = simulator.get_mutable_context()
     plant_context = station.plant.GetMyContextFromRoot(root)
-    supervisor_context = station.supervisor.GetMyContextFromRoot(root)
     if record and station.visualizer is not None:
         station.visualizer.StartRecording()
     truth = GroundTruth()
     palm = station.hand.frames["hand_palm"]
     hand_bodies = set(station.plant.GetBodyIndices(station.hand.model_instance))
-    period = scenario.rates.supervisor_period_s
-    t, finished_at = 0.0, None
     simulator.Initialize()
     build_time = time.perf_counter() - build_start
-    wall_start = time.perf_counter()
-    while t < scenario.max_sim_time_s - 1e-9:
-        t = min(t + period, scenario.max_sim_time_s)
-        simulator.AdvanceTo(t)
-        seq = station.supervisor.sequencer_state(supervisor_context)
+
+    def sample_truth(t, seq):
         if station.object_body is not None:
             X_WH = palm.CalcPoseInWorld(plant_context)
             X_WO = station.plant.EvalBodyPoseInWorld(plant_context, station.object_body)
@@ -108,12 +130,11 @@ def run_episode(scenario: Scenario, *, meshcat=None, record: bool = False, realt
             truth.max_contact_force.append(_object_contact_force(station, plant_context, hand_bodies))
         if progress is not None:
             progress(t, seq.current_primitive)
-        if seq.finished and finished_at is None:
-            finished_at = t
-        if finished_at is not None and t >= finished_at + 0.1:
-            break
+
+    wall_start = time.perf_counter()
+    t, seq, finished = advance_episode(station, simulator, on_period=sample_truth)
     wall = time.perf_counter() - wall_start
-    report = _report(station, seq, truth, t, wall, finished=finished_at is not None)
+    report = _report(station, seq, truth, t, wall, finished=finished)
     report.update(_break_torques(station, root))
     report["build_time_s"] = build_time
     return EpisodeResult(report=report, station=station, simulator=simulator, truth=truth)
