@@ -28,17 +28,14 @@ signal itself now.
 ``diagrams/bench_flex.png`` (the README's picture)."""
 
 import os
-import queue
 import re
 import signal
-import subprocess
-import sys
-import threading
 import time
 from pathlib import Path
 
 import pytest
 
+from hand_drake.episode.bench_process import BenchProcess, LineNotSeen
 from meshcat_browser import CHROMIUM, CHROMIUM_ARGS, chromium_available
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow,
@@ -53,52 +50,10 @@ PALM = ["drake", "illustration", "upenn_hand", "hand_palm"]
 MESSAGE = ["hand_drake", "bench", "message"]  # the bench's label mesh (hand_drake/episode/bench.py)
 
 
-def _ignore_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-class Bench:
-    """The ``hand-drake bench`` process (started with SIGINT ignored) and the lines it prints."""
-
-    def __init__(self):
-        command = [sys.executable, "-m", "hand_drake.cli", "bench", "--realtime-rate", REALTIME_RATE]
-        self.process = subprocess.Popen(command, cwd=ROOT, text=True, stdout=subprocess.PIPE,
-                                        stderr=subprocess.STDOUT, preexec_fn=_ignore_sigint)
-        self.lines = queue.Queue()
-        self.seen = []
-        threading.Thread(target=self._read, daemon=True).start()
-        self.url = re.match(r"Meshcat: (\S+)", self.wait_for(r"^Meshcat: ")).group(1)
-        self.wait_for(r"^Bench ready")
-
-    def _read(self):
-        for line in self.process.stdout:
-            self.lines.put(line.rstrip("\n"))
-
-    def wait_for(self, pattern, timeout_s=300.0, tolerate=None):
-        """The first line matching ``pattern``; a refusal or failure first (unless it
-        matches ``tolerate``) or ``timeout_s`` of waiting fails the test."""
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            try:
-                line = self.lines.get(timeout=1.0)
-            except queue.Empty:
-                if self.process.poll() is not None:
-                    break
-                continue
-            self.seen.append(line)
-            if re.search(pattern, line):
-                return line
-            if ("refused:" in line or ": failure:" in line) and not (tolerate and re.search(tolerate, line)):
-                raise AssertionError(f"waiting for {pattern!r}, the bench printed: {line}")
-        raise AssertionError(f"no line matching {pattern!r}; the bench printed: {self.seen}")
-
-    def rest(self):
-        """The lines printed after the process ended."""
-        while True:
-            try:
-                self.seen.append(self.lines.get(timeout=2.0))
-            except queue.Empty:
-                return self.seen
+def _bench():
+    """The bench, started with SIGINT ignored (as a background job is), and its page's URL."""
+    bench = BenchProcess(["--realtime-rate", REALTIME_RATE], cwd=ROOT, ignore_sigint=True)
+    return bench, bench.url_when_ready()
 
 
 def _open_controls(page):
@@ -147,7 +102,7 @@ def _press(page, bench, name, pattern, *, unheard_after_s=120.0, tries=3):
         _click(page, name)
         try:
             return bench.wait_for(pattern, timeout_s=unheard_after_s, tolerate=r"still running")
-        except AssertionError:
+        except LineNotSeen:
             heard = [line for line in bench.seen[heard_before:] if not re.search(r"still running", line)]
             if heard or attempt == tries - 1:
                 raise
@@ -195,14 +150,14 @@ def _wait_until(page, path, start, *, at_least_m=None, within_m=None):
 def test_clicks_in_the_page_grasp_squeeze_and_ctrl_c_ends_the_bench():
     from playwright.sync_api import sync_playwright
 
-    bench = Bench()
+    bench, url = _bench()
     try:
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
             page = browser.new_page(viewport=VIEWPORT)
             page.loads = 0  # the page reloads itself when its connection is re-made (meshcat.html)
             page.on("load", lambda _page: setattr(page, "loads", page.loads + 1))
-            page.goto(bench.url)
+            page.goto(url)
             _wait_for_page(page, "() => viewer.scene !== undefined")
             page.wait_for_selector("li.cr.function", state="attached", timeout=PAGE_TIMEOUT_MS)
             _open_controls(page)
@@ -234,6 +189,4 @@ def test_clicks_in_the_page_grasp_squeeze_and_ctrl_c_ends_the_bench():
             assert re.match(r"^Bench stopped \(SIGINT\) at \d+\.\d\d s simulated\.$", bench.rest()[-1]), bench.seen[-3:]
             browser.close()
     finally:
-        if bench.process.poll() is None:
-            bench.process.kill()
-            bench.process.wait()
+        bench.kill()

@@ -19,16 +19,12 @@ Needs the test extras (Playwright) and Debian's ``chromium`` (``apt-get install 
 
 from __future__ import annotations
 
-import queue
 import re
-import signal
 import statistics
-import subprocess
-import sys
-import threading
 import time
 
 from hand_drake.benchmarks.common import benchmark_main, benchmark_parser, format_table, machine, machine_line, positive
+from hand_drake.episode.bench_process import BenchProcess
 from hand_drake.errors import InputError, require_finite_in_range
 from hand_drake.headless_chromium import CHROMIUM, CHROMIUM_ARGS, chromium_available
 from hand_drake.station.scenario import check_publish_period_s
@@ -58,55 +54,17 @@ def _viewport(text: str) -> tuple[int, int]:
     return int(match.group(1)), int(match.group(2))
 
 
-class _BenchProcess:
-    """``hand-drake bench`` and the lines it prints, each with the wall time it came."""
-
-    def __init__(self, realtime_rate: float, publish_period_s: float | None):
-        command = [sys.executable, "-m", "hand_drake.cli", "bench", "--realtime-rate", repr(realtime_rate)]
-        if publish_period_s is not None:
-            command += ["--publish-period", repr(publish_period_s)]
-        self.process = subprocess.Popen(command, text=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-        self.lines = queue.Queue()
-        threading.Thread(target=self._read, daemon=True).start()
-
-    def _read(self):
-        for line in self.process.stdout:
-            self.lines.put((time.time(), line.rstrip("\n")))
-
-    def url(self, timeout_s: float = 300.0) -> str:
-        """The page's URL, once the bench is ready for clicks."""
-        url, deadline = None, time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            try:
-                _, line = self.lines.get(timeout=1.0)
-            except queue.Empty:
-                if self.process.poll() is not None:
-                    break
-                continue
-            match = re.match(r"Meshcat: (\S+)", line)
-            url = match.group(1) if match else url
-            if line.startswith("Bench ready") and url:
-                return url
-        raise RuntimeError("viewer_lag: the bench did not become ready")
-
-    def stop(self):
-        if self.process.poll() is None:
-            self.process.send_signal(signal.SIGINT)
-            try:
-                self.process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-
-
 def run_benchmark(realtime_rate: float, publish_period_s: float | None, viewport: tuple[int, int],
                   duration_s: float) -> dict:
     from playwright.sync_api import sync_playwright
 
-    bench = _BenchProcess(realtime_rate, publish_period_s)
+    args = ["--realtime-rate", repr(realtime_rate)]
+    if publish_period_s is not None:
+        args += ["--publish-period", repr(publish_period_s)]
+    bench = BenchProcess(args)
     checks, printed = [], []
     try:
-        url = bench.url()
+        url = bench.url_when_ready()
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
             page = browser.new_page(viewport={"width": viewport[0], "height": viewport[1]})
@@ -123,12 +81,9 @@ def run_benchmark(realtime_rate: float, publish_period_s: float | None, viewport
             handled_before, checked_at = 0, time.time()
             end, next_click = time.time() + duration_s, time.time()
             while time.time() < end:
-                try:
-                    at, line = bench.lines.get(timeout=0.5)
-                    if "object put back" in line:  # the bench's reply to the click
-                        printed.append(at)
-                except queue.Empty:
-                    pass
+                taken = bench.next_line(0.5)
+                if taken is not None and "object put back" in taken[1]:  # the bench's reply to the click
+                    printed.append(taken[0])
                 if time.time() < next_click:
                     continue
                 next_click += CHECK_PERIOD_S
