@@ -34,11 +34,13 @@ class BenchProcess:
                                         stderr=subprocess.STDOUT, preexec_fn=_ignore_sigint if ignore_sigint else None)
         self._lines = queue.Queue()  # (wall time s since the epoch, line)
         self.seen = []  # every line taken so far, in order
+        self._output_ended = threading.Event()  # set once every line is in the queue
         threading.Thread(target=self._read, daemon=True).start()
 
     def _read(self):
         for line in self.process.stdout:
             self._lines.put((time.time(), line.rstrip("\n")))
+        self._output_ended.set()
 
     def next_line(self, timeout_s: float) -> tuple[float, str] | None:
         """The next line printed and the wall time it came (s since the epoch), or None
@@ -58,15 +60,16 @@ class BenchProcess:
         while time.monotonic() < deadline:
             taken = self.next_line(1.0)
             if taken is None:
-                if self.process.poll() is not None:
-                    break
+                if self._output_ended.is_set() and self._lines.empty() and self.process.poll() is not None:
+                    raise LineNotSeen(f"no line matching {pattern!r}: the bench ended (exit {self.process.returncode}); "
+                                      f"it printed: {self.seen}")
                 continue
             line = taken[1]
             if re.search(pattern, line):
                 return line
             if ("refused:" in line or ": failure:" in line) and not (tolerate and re.search(tolerate, line)):
                 raise LineNotSeen(f"waiting for {pattern!r}, the bench printed: {line}")
-        raise LineNotSeen(f"no line matching {pattern!r}; the bench printed: {self.seen}")
+        raise LineNotSeen(f"no line matching {pattern!r} within {timeout_s:g} s; the bench printed: {self.seen}")
 
     def url_when_ready(self, timeout_s: float = 300.0) -> str:
         """The Meshcat URL the bench printed, once it says it is ready for clicks."""
