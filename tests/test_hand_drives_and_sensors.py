@@ -15,6 +15,7 @@ from hand_drake.hand.breakaway_clutch import SLIPPING, BreakawayFingerDrive, Fin
 from hand_drake.hand.drives_and_sensors import HandDrivesAndSensors
 from hand_drake.hand.hand_model import PALM_JOINTS, add_upenn_hand, finger_joint_names, set_default_grasp_mode
 from hand_drake.hand.palm_drive import PalmDrive, PalmDriveModel
+from hand_drake.hand.worm_drive import drive_phase_after_servo
 from hand_drake.hand.primary_sensors import (
     EncoderReading, JointPotentiometers, MotorEncoders, PotentiometerReading, TendonReading, TendonTension)
 from hand_drake.params.rates import MachineClock, Rates
@@ -172,3 +173,32 @@ def test_the_sensors_share_the_system_s_clock():
                              sensor_period_s=SERVO, sensor_clock=FREE_CLOCK)
     with pytest.raises(InputError, match="nominal period"):
         PotentiometerReading(model, period_s=2 * SERVO, clock=FREE_CLOCK)
+
+
+@pytest.mark.parametrize("plant_step_s, phase_s", [(0.875e-3, 0.4375e-3), (1.75e-3, 1.3125e-3), (0.5e-3, 0.4375e-3)])
+def test_the_drives_update_between_the_servo_and_the_next_plant_step(plant_step_s, phase_s, monkeypatch):
+    """The servo updates at 0.875 ms + k·1.75 ms; the drives half way from there to the next
+    plant step, so that the servo's new torque reaches the plant in that step (at the same
+    instant as the servo they would read its torque of the period before)."""
+    from hand_drake.station.hand_bench import HandBench
+
+    assert drive_phase_after_servo(plant_step_s, SERVO) == pytest.approx(phase_s, rel=1e-12)
+    times = []
+    update = HandDrivesAndSensors._update
+
+    def logged(self, context, discrete_state):
+        times.append(context.get_time())
+        return update(self, context, discrete_state)
+
+    monkeypatch.setattr(HandDrivesAndSensors, "_update", logged)
+    bench = HandBench(mode="tip", time_step_s=plant_step_s)
+    bench.advance(8 * SERVO)
+    assert len(times) >= 8
+    assert times == pytest.approx([phase_s + k * plant_step_s for k in range(len(times))], abs=1e-12)
+    servo_instants = [SERVO / 2.0 + k * SERVO for k in range(8)]
+    assert min(abs(t - s) for t in times for s in servo_instants) > 0.1 * plant_step_s, "never at the servo's instant"
+
+
+def test_at_the_station_step_the_drives_keep_half_a_step():
+    h = Rates().plant_time_step_s
+    assert drive_phase_after_servo(h, Rates().hand_servo_period_s) == 0.5 * h  # exactly: the default schedule

@@ -74,8 +74,12 @@ def test_position_mode_moves_to_its_target_within_the_limits():
     assert abs(rows[-1]["speed"]) < 1.0, "at rest on the target"
 
 
-def test_velocity_mode_tracks_its_setpoint():
-    bench = HandBench(mode="tip")
+# At a 1.75 ms plant step the drives update at 1.3125 ms, after the servo's 0.875 ms: at
+# the 0.875 ms drive phase (half a step) they applied each torque a servo period late and
+# the loop overshot to 154 rad/s for 150.
+@pytest.mark.parametrize("plant_step_s", [0.875e-3, 1.75e-3])
+def test_velocity_mode_tracks_its_setpoint(plant_step_s):
+    bench = HandBench(mode="tip", time_step_s=plant_step_s)
     bench.set_finger("thumb", 40 * DEG)
     for setpoint in (-300.0, 150.0):
         thumb_command(bench, VEL, setpoint)

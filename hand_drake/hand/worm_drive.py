@@ -56,6 +56,22 @@ def drive_offset(period_s: float, offset_s: float | None) -> float:
     return require_finite_in_range("drive offset", offset_s, 0.0, period_s, unit="s")
 
 
+def drive_phase_after_servo(period_s: float, servo_period_s: float) -> float:
+    """The drives' update phase (s) in a station whose servo updates half its period
+    (``servo_period_s``) after t = 0: half way between a servo update and the plant step
+    after it, so that a drive applies the servo's new torque before that plant step.
+    Simultaneous discrete updates read each other's old values, so a drive updating at the
+    servo's own instant would apply the torque of the servo period before.
+
+    With the servo updating on a plant step (the 0.875 ms plant step: the servo's 0.875 ms
+    offset is one step) this is half a drive period, ``drive_offset``'s default; with a
+    1.75 ms plant step it is 1.3125 ms (the servo at 0.875 ms, the plant at 1.75 ms)."""
+    into_step = math.fmod(0.5 * servo_period_s, period_s)
+    if into_step <= 1e-9 * period_s or period_s - into_step <= 1e-9 * period_s:
+        return 0.5 * period_s
+    return 0.5 * (into_step + period_s)
+
+
 def worm_torque(stiffness, damping, effort_limit, w, w_dot, q, q_dot) -> float:
     """Eq. (1): the joint torque (N·m, positive closing) the plant's PD lock applied."""
     tau = stiffness * (w - q) + damping * (w_dot - q_dot)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hand_drake.errors import require_finite_in_range
 from hand_drake.hand.hand_model import PALM_JOINTS, add_upenn_hand, finger_joint_names, set_default_grasp_mode
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS
 from hand_drake.params.hand_servo import HandServoParams
@@ -47,16 +48,20 @@ class HandBench:
         break_torque_Nm, worm_efficiency: passed to the finger drives.
         meshcat: draw (illustration + contact forces) in this Meshcat, or None.
         servo_params: servo gains and limits (default HandServoParams).
+        time_step_s: the plant's step (s; default the station's, ``Rates().plant_time_step_s``).
     """
 
     def __init__(self, *, mode: str = "cylindrical", peg: Peg | None = None, break_torque_Nm=None,
-                 worm_efficiency=None, meshcat=None, servo_params=None, extra_systems=None):
+                 worm_efficiency=None, meshcat=None, servo_params=None, extra_systems=None,
+                 time_step_s: float | None = None):
         from pydrake.systems.analysis import Simulator
         from pydrake.systems.framework import DiagramBuilder
 
         self.servo_params = servo_params or HandServoParams()
         builder = DiagramBuilder()
-        self.plant, self.scene_graph = add_discrete_plant(builder, time_step_s=Rates().plant_time_step_s)
+        step = Rates().plant_time_step_s if time_step_s is None else require_finite_in_range(
+            "hand bench time_step_s", time_step_s, 1e-5, 0.01, unit="s")
+        self.plant, self.scene_graph = add_discrete_plant(builder, time_step_s=step)
         self.model = add_upenn_hand(self.plant)
         self.peg = peg
         self._peg_joint = self._add_peg(peg) if peg is not None else None

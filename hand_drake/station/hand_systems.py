@@ -61,6 +61,7 @@ from hand_drake.hand.drives_and_sensors import HandDrivesAndSensors
 from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
 from hand_drake.hand.palm_drive import PalmDriveModel
 from hand_drake.hand.primary_sensors import EncoderReading, PotentiometerReading, TendonReading
+from hand_drake.hand.worm_drive import drive_phase_after_servo
 from hand_drake.params.hand_servo import HandServoParams
 from hand_drake.params.upenn_hand import FINGERS
 
@@ -153,7 +154,9 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
     ``plant`` (finalised, in ``builder``) and connects it to the plant. Returns the
     :class:`HandSystems`.
 
-    ``drive_period_s`` defaults to the plant's time step; ``worm_efficiency`` (η, default
+    ``drive_period_s`` defaults to the plant's time step; the drives update half way between
+    a servo update and the plant step after it (:func:`~hand_drake.hand.worm_drive.drive_phase_after_servo`:
+    half a step at the 0.875 ms step). ``worm_efficiency`` (η, default
     the params') applies to all four drives. ``zero_feedforward`` also feeds zeros to the
     plant's actuation input for the hand, which is then driven through the in-plant PD
     only. ``break_torque_calibration_error`` (σ, a fraction) is the drives' per-reset
@@ -188,7 +191,8 @@ def add_hand_systems(builder, plant, model: UPennHandModel, *, drive_period_s: f
                              noise_std_rad=potentiometer_noise_std_rad, seed=noise_seed, clock=sensor_clock),
         TendonReading(period_s=sensor_period, resolution_Nm=tendon_resolution_Nm, noise_std_Nm=tendon_noise_std_Nm,
                       offset_std_Nm=tendon_offset_std_Nm, seed=noise_seed + 1, clock=sensor_clock),
-        sensor_period_s=sensor_period, sensor_clock=sensor_clock))
+        sensor_period_s=sensor_period, sensor_clock=sensor_clock,
+        drive_offset_s=drive_phase_after_servo(period, servo_params.period_s)))
     builder.ExportInput(drives.GetInputPort("hand_state"), "hand_state")
     # The wheels, already in the plant's actuator order.
     builder.ExportOutput(drives.GetOutputPort("desired_state"), "desired_state")
