@@ -33,7 +33,8 @@ import math
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.multibody.plant import (CalcContactFrictionFromSurfaceProperties, CoulombFriction,
+                                     ExternallyAppliedSpatialForce)
 from pydrake.systems.framework import LeafSystem
 
 from hand_drake.params.upenn_hand import FINGERS
@@ -51,8 +52,10 @@ def fingertip_geometry_names(finger: str) -> tuple:
 
 
 def combined_friction(mu_a: float, mu_b: float) -> float:
-    """The Coulomb coefficient Drake uses for a pair, 2·μa·μb / (μa + μb)."""
-    return 0.0 if mu_a + mu_b <= 0.0 else 2.0 * mu_a * mu_b / (mu_a + mu_b)
+    """The Coulomb coefficient Drake uses for a pair of static coefficients, 2·μa·μb / (μa + μb):
+    the plant's own rule (``CalcContactFrictionFromSurfaceProperties``), not a copy of it."""
+    return CalcContactFrictionFromSurfaceProperties(CoulombFriction(mu_a, mu_a),
+                                                    CoulombFriction(mu_b, mu_b)).static_friction()
 
 
 def torsion_limit_Nm(normal_force_N: float, mu: float, *, tip_radius_m: float, pad_stiffness_N_per_m: float) -> float:
