@@ -71,8 +71,9 @@ def run(bench, duration, until=None):
     return samples
 
 
-def test_free_closing_keeps_the_gear_ratio_until_a_joint_limit():
-    bench = thumb_bench()
+@pytest.mark.parametrize("plant_step_s", [0.875e-3, 1.75e-3])
+def test_free_closing_keeps_the_gear_ratio_until_a_joint_limit(plant_step_s):
+    bench = thumb_bench(time_step_s=plant_step_s)
     command_thumb(bench, V, 0.9 * bench.servo_params.max_speed_rad_per_s)
     samples = run(bench, 0.35)
     f = P.finger

@@ -15,12 +15,13 @@ from hand_drake.hand.breakaway_clutch import SLIPPING, BreakawayFingerDrive, Fin
 from hand_drake.hand.drives_and_sensors import HandDrivesAndSensors
 from hand_drake.hand.hand_model import PALM_JOINTS, add_upenn_hand, finger_joint_names, set_default_grasp_mode
 from hand_drake.hand.palm_drive import PalmDrive, PalmDriveModel
-from hand_drake.hand.worm_drive import drive_phase_after_servo
+from hand_drake.hand.worm_drive import drive_phase_after_servo, stop_load
 from hand_drake.hand.primary_sensors import (
     EncoderReading, JointPotentiometers, MotorEncoders, PotentiometerReading, TendonReading, TendonTension)
 from hand_drake.params.rates import MachineClock, Rates
 from hand_drake.params.upenn_hand import FINGERS, MOTORS
 from hand_drake.station.parts import add_discrete_plant
+from hand_drake.units import DEG
 
 SERVO = 1.75e-3
 PEAK = 0.044
@@ -202,3 +203,22 @@ def test_the_drives_update_between_the_servo_and_the_next_plant_step(plant_step_
 def test_at_the_station_step_the_drives_keep_half_a_step():
     h = Rates().plant_time_step_s
     assert drive_phase_after_servo(h, Rates().hand_servo_period_s) == 0.5 * h  # exactly: the default schedule
+
+
+def test_a_joint_the_stop_will_brake_within_the_next_step_loads_the_motor_implicitly():
+    """SAP's joint limit (dissipation time scale one step) lets a pushed joint close at most
+    half its gap to the stop per step: once the wheel would outrun that, Eq. 3's load is the
+    lock's with the joint ending the step half way to the stop; far from it, none."""
+    kp, kd, h, closed, opened = 4000.0, 0.5, 1.75e-3, 90 * DEG, 0.0
+    gap = 1.0 * DEG
+    q, w, v = closed - gap, closed - gap + 0.1 * DEG, 10.0
+    fast = 2.0 * (0.5 * gap) / h  # twice the speed the stop allows: rad/s at the joint
+    assert stop_load(q, v, w, +1.0, 0.5 * fast, h, opened, closed, kp, kd) is None  # it keeps up
+    braked = stop_load(q, v, w, +1.0, fast, h, opened, closed, kp, kd)
+    assert braked == pytest.approx(kp * (w - q - 0.5 * gap) - kd * 0.5 * gap / h, rel=1e-12)
+    # On the stop (as before the window): the joint stays put.
+    assert stop_load(closed, 0.0, closed + 0.01, +1.0, fast, h, opened, closed, kp, kd) == pytest.approx(kp * 0.01)
+    # Opening, the same on the open stop, mirrored; moving away from a stop, none.
+    mirrored = stop_load(opened + gap, -v, opened + gap - 0.1 * DEG, -1.0, fast, h, opened, closed, kp, kd)
+    assert mirrored == pytest.approx(-braked, rel=1e-12)
+    assert stop_load(q, -v, w, -1.0, fast, h, opened, closed, kp, kd) is None

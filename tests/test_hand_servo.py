@@ -109,12 +109,13 @@ def test_force_mode_holds_the_tendon_torque_after_breakaway():
     assert min(r["tendon"] for r in rows) > 0.2, "link 2 stays on the peg"
 
 
+@pytest.mark.parametrize("plant_step_s", [0.875e-3, 1.75e-3])
 @pytest.mark.parametrize("mode, setpoint", [(POS, 64.0 * 135 * DEG), (TORQUE, PEAK), (VEL, 1e4)])
-def test_open_to_closed_takes_no_less_than_0_20_s(mode, setpoint):
+def test_open_to_closed_takes_no_less_than_0_20_s(mode, setpoint, plant_step_s):
     """App. A: "Fully Open to Fully Closed, Minimum Time: 0.20 seconds", whatever the
     command: the servo's speed limit (a position move's trajectory, a velocity reference
     and the speed governor) keeps every mode above it."""
-    bench = HandBench(mode="tip")
+    bench = HandBench(mode="tip", time_step_s=plant_step_s)
     thumb_command(bench, mode, setpoint)
     rows = run(bench, 0.35)
     closed = next(r["t"] for r in rows if r["q1"] >= P.finger.joint1_closed_rad - 0.5 * DEG)

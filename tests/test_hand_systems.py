@@ -56,8 +56,12 @@ def test_servo_commands_change_only_at_its_own_rate():
         if now != last:
             changes.append(k)
         last = now
-    # The servo updates at 1.75 ms with an offset of one plant step: after steps 1, 3, 5...
-    assert changes and all(k % 2 == 1 for k in changes)
+    # The servo updates every 1.75 ms, half a period after t = 0 (one 0.875 ms plant step:
+    # after steps 1, 3, 5...): the command changes only in a sample interval holding one.
+    period = bench.servo_params.period_s
+    servo_instants = [0.5 * period + n * period for n in range(int(61 * step / period) + 1)]
+    allowed = {k for k in range(1, 60) if any((k - 0.75) * step < t <= (k + 0.25) * step for t in servo_instants)}
+    assert changes and set(changes) <= allowed
 
 
 def test_matching_the_drives_to_an_unreachable_pose_is_refused():

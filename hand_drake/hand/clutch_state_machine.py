@@ -91,14 +91,12 @@ from typing import NamedTuple
 import numpy as np
 
 from hand_drake.hand.finger_inertia import FingerInertia
-from hand_drake.hand.worm_drive import WormMotor, stall_advance, worm_torque
+from hand_drake.hand.worm_drive import WormMotor, stall_advance, stop_load, worm_torque
 
 ENGAGED, SLIPPING, REWINDING = 0, 1, 2
 CLUTCH_STATE_NAMES = ("engaged", "slipping", "rewinding")
 # Slip memory (joint-1 rad) below which the pinion counts as home.
 SLIP_EPS = 1e-9
-# Joint angle (rad) within which a joint counts as on the stop the motor drives it to.
-_STOP_EPS = 1e-4
 # Breakaway settling: secant updates at its start, and settled updates in a row that end it.
 _SECANT_UPDATES = 20
 _SETTLED_RUN = 10
@@ -408,22 +406,26 @@ def _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, tau1, tau2, a1,
                  slip, inertia) -> float:
     """ω' from worm_drive Eq. (2): the links driven rigidly are in the inertia, the rest
     of each worm torque (contact, gravity: the torque less what the links' measured
-    acceleration took) is the explicit load; a joint on its stop is implicit (Eq. 3)."""
+    acceleration took) is the explicit load; a joint on its stop, or that the stop will
+    brake within the step, is implicit (Eq. 3, :func:`~hand_drake.hand.worm_drive.stop_load`)."""
     h, g1, g2, eta = c.period, c.g1, c.g2, c.motor.efficiency
     m11, m12, m22 = inertia
     direction = omega if omega != 0.0 else torque
     explicit, stops = [], []
     link_inertia = 0.0
-    if _on_stop(q2, direction, c.q2_open, c.q2_closed):
-        stops.append((c.kp2 * (w2 - q2) - c.kd2 * v2, c.kp2 * h + c.kd2, g2))
+    wheel_speed = abs(omega)  # motor rad/s; each joint's wheel turns at it over its ratio
+    stop2 = stop_load(q2, v2, w2, direction, wheel_speed / g2, h, c.q2_open, c.q2_closed, c.kp2, c.kd2)
+    if stop2 is not None:
+        stops.append((stop2, c.kp2 * h + c.kd2, g2))
     else:
         explicit.append((tau2 - (m12 * a1 + m22 * a2), g2))
         link_inertia = m22 / (g2 * g2 * eta)
     # The last bit of a rewind turns the wheel with the motor (the pinion comes home
     # within the step), so joint 1 counts as driven from there.
     if mode == ENGAGED or (mode == REWINDING and slip <= h * abs(omega) / g1):
-        if _on_stop(q1, direction, c.q1_open, c.q1_closed):
-            stops.append((c.kp1 * (w1 - q1) - c.kd1 * v1, c.kp1 * h + c.kd1, g1))
+        stop1 = stop_load(q1, v1, w1, direction, wheel_speed / g1, h, c.q1_open, c.q1_closed, c.kp1, c.kd1)
+        if stop1 is not None:
+            stops.append((stop1, c.kp1 * h + c.kd1, g1))
         else:
             explicit.append((tau1 - (m11 * a1 + m12 * a2), g1))
             link_inertia += (m11 / (g1 * g1) + 2.0 * m12 / (g1 * g2)) / eta
@@ -432,8 +434,3 @@ def _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, tau1, tau2, a1,
     elif mode == REWINDING and direction < 0.0:
         explicit.append((-rewind, g1))
     return c.motor.next_speed(omega, torque, explicit, stops, link_inertia)
-
-
-def _on_stop(q, direction, q_open, q_closed) -> bool:
-    """True if the joint is on the stop the motor is driving it towards."""
-    return (direction > 0.0 and q >= q_closed - _STOP_EPS) or (direction < 0.0 and q <= q_open + _STOP_EPS)

@@ -15,7 +15,8 @@ turning the fingers' closing directions towards each other. θ (motor rad) is 0 
 The motor integrates :mod:`hand_drake.hand.worm_drive` Eq. (2). The two movable fingers'
 inertia about the lobes rides with the motor, the rest of the measured palm torque
 (contact: the pinch squeezes the fingers' side faces together) loads it explicitly, and the
-stops at ψ = 0 and 180° enter implicitly (Eq. 3). A stall within a step is located by the
+stops at ψ = 0 and 180° enter implicitly (Eq. 3, also while braking onto them within a step:
+:func:`~hand_drake.hand.worm_drive.stop_load`). A stall within a step is located by the
 rotor's energy (:func:`~hand_drake.hand.worm_drive.stall_advance`).
 """
 
@@ -24,11 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from hand_drake.hand.worm_drive import WormMotor, stall_advance, worm_torque
-
-# Palm angle (rad) within which the palm counts as on the stop the motor drives it to.
-_STOP_EPS = 1e-4
-
+from hand_drake.hand.worm_drive import WormMotor, stall_advance, stop_load, worm_torque
 
 class PalmDriveState(NamedTuple):
     """Everything the palm drive remembers between updates (immutable; field order = the
@@ -112,11 +109,12 @@ def step_palm_drive(c: PalmDriveConstants, s: PalmDriveState, psi: float, psi_do
             theta -= sign * (advance - stopped)
             omega = 0.0
     direction = omega if omega != 0.0 else torque
-    on_stop = ((direction > 0.0 and psi >= c.psi_max - _STOP_EPS)
-               or (direction < 0.0 and psi <= c.psi_min + _STOP_EPS))
-    if on_stop:
-        # Pressed on a stop the load is the stiff lock itself, implicit (worm_drive Eq. 3).
-        stops = ((c.kp * (c.psi_min + theta / ratio - psi) - c.kd * psi_dot, c.kp * h + c.kd, ratio),)
+    on_stop = stop_load(psi, psi_dot, c.psi_min + theta / ratio, direction, abs(omega) / ratio, h,
+                        c.psi_min, c.psi_max, c.kp, c.kd)
+    if on_stop is not None:
+        # Pressed on a stop (or braked by it within the step) the load is the stiff lock
+        # itself, implicit (worm_drive Eq. 3).
+        stops = ((on_stop, c.kp * h + c.kd, ratio),)
         omega_new = c.motor.next_speed(omega, torque, (), stops)
     else:
         link_inertia = c.inertia / (ratio * ratio * eta)

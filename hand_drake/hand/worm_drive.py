@@ -32,7 +32,12 @@ joint frozen over the step::
     τ' = Kp (w + h ω'/G − q) + Kd (ω'/G − q̇)                                   (3)
 
 which keeps the motor stable against the stops at any PD stiffness (resetting the clutch
-means holding the finger on its open stops).
+means holding the finger on its open stops). A joint short of its stop that the plant's
+limit will brake within the step (SAP lets a pushed joint close at most half its gap per
+step) enters the same way, with the joint ending the step half way to the stop
+(:func:`stop_load`): otherwise the wheel runs on while the limit holds
+the joint back, and at a 1.75 ms step the lock's torque jumps past τ_break about a degree
+short of the stop.
 """
 
 from __future__ import annotations
@@ -43,6 +48,8 @@ from dataclasses import dataclass
 from hand_drake.errors import require_finite_in_range
 
 
+# Joint angle (rad) within which a joint counts as on the stop the motor drives it to.
+STOP_EPS = 1e-4
 # Motor speed (rad/s) below which an unpowered motor counts as stopped (1e-3 rad/s of the
 # motor is 1.6e-5 rad/s of joint 1).
 STANDSTILL_SPEED = 1e-3
@@ -141,6 +148,33 @@ class WormMotor:
             lhs += b / (ratio * ratio * eta)
             rhs -= a / (ratio * eta)
         return rhs / lhs
+
+
+def stop_load(q, v, w, direction, wheel_speed, h, q_low, q_high, kp, kd):
+    """Eq. (3)'s A = τ' − B ω'/G (N·m, B = Kp h + Kd) for a joint (angle ``q`` rad, rate
+    ``v`` rad/s, wheel ``w`` rad, lock ``kp``, ``kd``) that its stop at ``q_low`` or
+    ``q_high`` (rad) holds back over the next step, or None if it is free to follow its
+    wheel.
+
+    On the stop the motor drives it towards (within ``STOP_EPS``) the joint stays put:
+    A = Kp (w − q) − Kd q̇. Short of the stop, SAP's limit constraint (stiffness 10¹² and a
+    dissipation time scale of one step h) lets a pushed joint close at most half its gap
+    g per step: once the wheel would outrun that (h ω/G > g/2) the joint ends the step at
+    q + g/2 moving at g/(2h), so A = Kp (w − q − g/2) − Kd g/(2h). ``wheel_speed`` is
+    |ω|/G (rad/s), ``direction`` the sign of the motor's motion."""
+    if direction > 0.0:
+        gap = q_high - q
+    elif direction < 0.0:
+        gap = q - q_low
+    else:
+        return None
+    if gap <= STOP_EPS:
+        return kp * (w - q) - kd * v
+    advance = 0.5 * gap
+    if h * wheel_speed <= advance:
+        return None
+    advance = advance if direction > 0.0 else -advance
+    return kp * (w - q - advance) - kd * advance / h
 
 
 def stall_advance(advance, speed, rotor_inertia, torque, load_before, load_now) -> float:
