@@ -27,6 +27,7 @@ from typing import NamedTuple
 
 from hand_drake.hand.worm_drive import WormMotor, stall_advance, stop_load, worm_torque
 
+
 class PalmDriveState(NamedTuple):
     """Everything the palm drive remembers between updates (immutable; field order = the
     drive system's discrete-state groups, ``palm_drive``). The worm torque is an output of
