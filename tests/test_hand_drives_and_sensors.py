@@ -15,7 +15,7 @@ from hand_drake.hand.breakaway_clutch import SLIPPING, BreakawayFingerDrive, Fin
 from hand_drake.hand.drives_and_sensors import HandDrivesAndSensors
 from hand_drake.hand.hand_model import PALM_JOINTS, add_upenn_hand, finger_joint_names, set_default_grasp_mode
 from hand_drake.hand.palm_drive import PalmDrive, PalmDriveModel
-from hand_drake.hand.worm_drive import drive_phase_after_servo, stop_load
+from hand_drake.hand.worm_drive import contact_load, contact_stiffness, drive_phase_after_servo, stop_load
 from hand_drake.hand.primary_sensors import (
     EncoderReading, JointPotentiometers, MotorEncoders, PotentiometerReading, TendonReading, TendonTension)
 from hand_drake.params.rates import MachineClock, Rates
@@ -222,3 +222,23 @@ def test_a_joint_the_stop_will_brake_within_the_next_step_loads_the_motor_implic
     mirrored = stop_load(opened + gap, -v, opened + gap - 0.1 * DEG, -1.0, fast, h, opened, closed, kp, kd)
     assert mirrored == pytest.approx(-braked, rel=1e-12)
     assert stop_load(q, -v, w, -1.0, fast, h, opened, closed, kp, kd) is None
+
+
+def test_the_contact_stiffness_is_the_load_s_rise_over_the_wheel_s_advance_and_loads_the_motor_implicitly():
+    kp = 4000.0
+    # Pressing on: 0.02 N·m more over 1e-4 rad of wheel is 200 N·m/rad; unloading, the same.
+    assert contact_stiffness(0.0, 0.52, 0.50, 1e-4, kp) == pytest.approx(200.0)
+    assert contact_stiffness(0.0, 0.50, 0.52, -1e-4, kp) == pytest.approx(200.0)
+    # Never stiffer than the lock; a load that did not rise with the advance is no contact.
+    assert contact_stiffness(0.0, 1.5, 0.5, 1e-4, kp) == kp
+    assert contact_stiffness(300.0, 0.49, 0.50, 1e-4, kp) == 0.0
+    # Too short an advance to measure one: the estimate is kept.
+    assert contact_stiffness(300.0, 0.9, 0.5, 1e-9, kp) == 300.0
+    # The motor sees it as Eq. 3 with A = 0 while the load resists the motion, else not at all.
+    explicit, stops = [], []
+    contact_load(explicit, stops, 0.5, 200.0, +1.0, 1.75e-3, 96.0)
+    assert explicit == [(0.5, 96.0)] and stops == [(0.0, 200.0 * 1.75e-3, 96.0)]
+    explicit, stops = [], []
+    contact_load(explicit, stops, 0.5, 200.0, -1.0, 1.75e-3, 96.0)
+    assert explicit == [(0.5, 96.0)] and stops == []
+

@@ -173,11 +173,14 @@ def test_force_mode_closing_freely_approaches_its_speed_limit_smoothly():
     assert bench.output("hand.clutch_state")[0] == 0, "joint 1 still follows the motor"
 
 
-def test_force_mode_wraps_link_2_on_at_its_speed_limit_after_breakaway():
+@pytest.mark.parametrize("plant_step_s", [0.875e-3, 1.75e-3])
+def test_force_mode_wraps_link_2_on_at_its_speed_limit_after_breakaway(plant_step_s):
     """Once link 1 stops on the object and its clutch slips, the force loop's speed limit
     leaves the motor the torque the slipping clutch takes (Eq. 1: τ_break / (G1 η)), so
-    link 2 wraps on at the governed speed instead of crawling (a squeeze starts so)."""
-    bench = HandBench(mode="tip", peg=PEG)
+    link 2 wraps on at the governed speed instead of crawling (a squeeze starts so). At
+    a 1.75 ms step the motor–contact loop is stiff (ω_n h ≈ 1): with the contact's load
+    measured a step late the squeeze hunted between 0.5 and 3.2 N·m."""
+    bench = HandBench(mode="tip", peg=PEG, time_step_s=plant_step_s)
     bench.set_finger("thumb", 19.5 * DEG, 68 * DEG)  # link 1 just short of the peg, link 2 14° short
     thumb_command(bench, FORCE, 1.2)
     rows = run(bench, 0.5)

@@ -91,7 +91,8 @@ from typing import NamedTuple
 import numpy as np
 
 from hand_drake.hand.finger_inertia import FingerInertia
-from hand_drake.hand.worm_drive import WormMotor, stall_advance, stop_load, worm_torque
+from hand_drake.hand.worm_drive import (
+    WormMotor, contact_load, contact_stiffness, stall_advance, stop_load, worm_torque)
 
 ENGAGED, SLIPPING, REWINDING = 0, 1, 2
 CLUTCH_STATE_NAMES = ("engaged", "slipping", "rewinding")
@@ -145,6 +146,12 @@ class ClutchState(NamedTuple):
     #: once the pinion has unscrewed since the last one: s > 0); 0.0 while a press can only
     #: screw the pinion further in.
     preload_free: float = 1.0
+    #: The external part of the joint-2 worm torque (contact, gravity: the torque less
+    #: what the links' measured acceleration took) at the last update, N·m, and the
+    #: contact stiffness the joint-2 wheel last met, N·m/rad
+    #: (:func:`~hand_drake.hand.worm_drive.contact_stiffness`).
+    external2_prev: float = 0.0
+    stiffness2: float = 0.0
 
 
 # ClutchState's fields from here on are the drive's memory (a drive system's "memo" group).
@@ -306,8 +313,11 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
             omega = 0.0
 
     # Motor speed over the next step.
-    omega_new = _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, tau1, tau2, a1, a2,
-                             tau_break, rewind, slip, inertia)
+    m11, m12, m22 = inertia
+    external1, external2 = tau1 - (m11 * a1 + m12 * a2), tau2 - (m12 * a1 + m22 * a2)
+    stiffness2 = contact_stiffness(s.stiffness2, external2, s.external2_prev, h * s.w2_dot, c.kp2)
+    omega_new = _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, external1, external2,
+                             stiffness2, tau_break, rewind, slip, inertia)
     d_theta = h * omega_new
     theta += d_theta
     w2 += d_theta / g2
@@ -381,7 +391,7 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
 
     return (ClutchState(w1, w2, wd1, wd2, theta, omega_new, mode, tau_break, slip, q1, q1_before, v1, v2,
                         dwell, torque_mean, settle, floor1, tau1_iter, w1_iter, load, settled_run,
-                        reset_count, reset_error, preload_free),
+                        reset_count, reset_error, preload_free, external2, stiffness2),
             tau1, tau2)
 
 
@@ -402,12 +412,17 @@ def _resisting_load(c, mode, omega, inertia, a1, a2, tau1, tau2, tau_break, rewi
     return load
 
 
-def _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, tau1, tau2, a1, a2, tau_break, rewind,
-                 slip, inertia) -> float:
+def _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, external1, external2, stiffness2,
+                 tau_break, rewind, slip, inertia) -> float:
     """ω' from worm_drive Eq. (2): the links driven rigidly are in the inertia, the rest
-    of each worm torque (contact, gravity: the torque less what the links' measured
-    acceleration took) is the explicit load; a joint on its stop, or that the stop will
-    brake within the step, is implicit (Eq. 3, :func:`~hand_drake.hand.worm_drive.stop_load`)."""
+    of each worm torque (``external1``, ``external2``, N·m: contact, gravity) is the load;
+    for joint 2, the rise the next step's wheel advance makes in it against the contact
+    stiffness it meets (``stiffness2``, N·m/rad) is implicit (a squeeze's force loop runs
+    through it; joint 1 meets a contact only up to τ_break, and an estimated stiffness
+    there set the clutch gripping and slipping by turns as a squeeze eased); a joint on
+    its stop, or that the stop will brake within the step, is implicit (Eq. 3,
+    :func:`~hand_drake.hand.worm_drive.stop_load`). ``inertia`` is the finger's (M11, M12,
+    M22) now."""
     h, g1, g2, eta = c.period, c.g1, c.g2, c.motor.efficiency
     m11, m12, m22 = inertia
     direction = omega if omega != 0.0 else torque
@@ -418,7 +433,7 @@ def _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, tau1, tau2, a1,
     if stop2 is not None:
         stops.append((stop2, c.kp2 * h + c.kd2, g2))
     else:
-        explicit.append((tau2 - (m12 * a1 + m22 * a2), g2))
+        contact_load(explicit, stops, external2, stiffness2, direction, h, g2)
         link_inertia = m22 / (g2 * g2 * eta)
     # The last bit of a rewind turns the wheel with the motor (the pinion comes home
     # within the step), so joint 1 counts as driven from there.
@@ -427,7 +442,7 @@ def _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, tau1, tau2, a1,
         if stop1 is not None:
             stops.append((stop1, c.kp1 * h + c.kd1, g1))
         else:
-            explicit.append((tau1 - (m11 * a1 + m12 * a2), g1))
+            explicit.append((external1, g1))
             link_inertia += (m11 / (g1 * g1) + 2.0 * m12 / (g1 * g2)) / eta
     elif mode == SLIPPING and direction > 0.0:
         explicit.append((tau_break, g1))  # the clutch's friction

@@ -50,6 +50,8 @@ from hand_drake.errors import require_finite_in_range
 
 # Joint angle (rad) within which a joint counts as on the stop the motor drives it to.
 STOP_EPS = 1e-4
+# Wheel advance (rad) below which a step tells nothing of a contact's stiffness.
+MIN_STIFFNESS_ADVANCE = 1e-7
 # Motor speed (rad/s) below which an unpowered motor counts as stopped (1e-3 rad/s of the
 # motor is 1.6e-5 rad/s of joint 1).
 STANDSTILL_SPEED = 1e-3
@@ -175,6 +177,32 @@ def stop_load(q, v, w, direction, wheel_speed, h, q_low, q_high, kp, kd):
         return None
     advance = advance if direction > 0.0 else -advance
     return kp * (w - q - advance) - kd * advance / h
+
+
+def contact_stiffness(before, external, external_before, wheel_advance, lock_stiffness) -> float:
+    """The stiffness (N·m/rad, in [0, ``lock_stiffness``]) a joint's external torque met
+    at its wheel over the last step: its change from ``external_before`` to ``external``
+    (N·m) over the wheel's advance then (``wheel_advance``, rad), either way (a contact
+    unloads as stiffly as it loads); 0 when it did not rise with the advance (a free link,
+    a contact let go or sliding). The estimate ``before`` is kept over a step too short
+    to measure one (below ``MIN_STIFFNESS_ADVANCE``). A contact is the lock in series
+    with the object, never stiffer than the lock."""
+    if abs(wheel_advance) < MIN_STIFFNESS_ADVANCE:
+        return before
+    secant = (external - external_before) / wheel_advance
+    return min(lock_stiffness, secant) if secant > 0.0 else 0.0
+
+
+def contact_load(explicit, stops, external, stiffness, direction, h, ratio):
+    """Adds a joint's external torque (N·m) to a motor's loads for :meth:`WormMotor.next_speed`:
+    measured over the last step (``explicit``), and, while it resists the motion
+    (``direction``), the rise the next step's wheel advance h ω'/G makes in it against a
+    contact of ``stiffness`` (N·m/rad), implicit as Eq. 3 with A = 0 (``stops``): at a
+    1.75 ms step a pad's contact is stiff enough (ω_n h ≈ 1) for a load measured a step
+    late to drive the motor–contact loop into a limit cycle."""
+    explicit.append((external, ratio))
+    if stiffness > 0.0 and direction * external > 0.0:
+        stops.append((0.0, stiffness * h, ratio))
 
 
 def stall_advance(advance, speed, rotor_inertia, torque, load_before, load_now) -> float:
