@@ -23,8 +23,10 @@ relative position when fully open"). The joint torques are what the plant's PD l
 over the last plant step (:func:`~hand_drake.hand.worm_drive.worm_torque`); τ2 is the
 tendon-tension reading. The motor integrates Eq. (2) of :mod:`hand_drake.hand.worm_drive`
 with the rigidly driven links in its inertia (:class:`FingerInertia`) and the rest of each
-worm torque as its explicit load; a stall within a step is located by the rotor's energy
-(:func:`~hand_drake.hand.worm_drive.stall_advance`).
+worm torque as its load, measured over the last step, with joint 2's contact stiffness
+implicit (:func:`~hand_drake.hand.worm_drive.contact_load`) and the stops implicit
+(:func:`~hand_drake.hand.worm_drive.stop_load`); a stall within a step is located by the
+rotor's energy (:func:`~hand_drake.hand.worm_drive.stall_advance`).
 
 Clutch states (``ClutchState.mode``)
 ------------------------------------

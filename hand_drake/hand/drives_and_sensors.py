@@ -44,14 +44,14 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from hand_drake.errors import InputError
 from hand_drake.hand.clutch_state_machine import MEMO_START, ClutchState
 from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel, finger_joint_names
-from hand_drake.hand.palm_drive_step import PalmDriveState
+from hand_drake.hand.palm_drive_step import PALM_MEMO_START, PalmDriveState
 from hand_drake.hand.primary_sensors import POTENTIOMETER_JOINTS, sampling_clock
 from hand_drake.hand.worm_drive import drive_offset
 from hand_drake.params.rates import MachineClock
 from hand_drake.params.upenn_hand import FINGERS, MOTORS
 
 _FINGER_MEMO = len(ClutchState._fields) - MEMO_START  # memo floats per finger
-_PALM_MEMO = 2  # PalmDriveState's memory: ψ̇ and the load at the last update
+_PALM_MEMO = len(PalmDriveState._fields) - PALM_MEMO_START  # memo floats of the palm
 #: The outputs that are sensor readings (the rest is the drives' truth).
 SENSOR_OUTPUTS = ("encoder_counts", "motor_position_measured", "joint_position_measured", "tendon_torque_measured")
 
@@ -214,7 +214,7 @@ class HandDrivesAndSensors(LeafSystem):
         desired[a], desired[n + a] = new_palm.wheel, new_palm.wheel_dot
         motor += (new_palm.theta, new_palm.omega)
         joint_torque.append(tau)
-        memo += (new_palm.psi_dot_prev, new_palm.load_prev)
+        memo += new_palm[PALM_MEMO_START:]
         discrete_state.set_value(self._desired, desired)
         discrete_state.set_value(self._motor_state, motor)
         discrete_state.set_value(self._joint_torque, joint_torque)
@@ -265,8 +265,8 @@ class HandDrivesAndSensors(LeafSystem):
         motor.SetAtIndex(6, new.theta)
         motor.SetAtIndex(7, new.omega)
         memo = discrete_state.get_mutable_vector(self._memo)
-        memo.SetAtIndex(memo.size() - 2, new.psi_dot_prev)
-        memo.SetAtIndex(memo.size() - 1, new.load_prev)
+        for k, value in enumerate(new[PALM_MEMO_START:]):
+            memo.SetAtIndex(memo.size() - _PALM_MEMO + k, value)
 
 
 class DriveView:

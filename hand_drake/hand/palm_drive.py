@@ -38,7 +38,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from hand_drake.errors import require_finite_in_range
 from hand_drake.hand.hand_model import PALM_JOINTS, UPennHandModel
 from hand_drake.hand.palm_drive_step import (
-    PalmDriveConstants, PalmDriveState, palm_state_at_rest, step_palm_drive)
+    PALM_MEMO_START, PalmDriveConstants, PalmDriveState, palm_state_at_rest, step_palm_drive)
 from hand_drake.hand.worm_drive import drive_offset
 
 
@@ -118,7 +118,7 @@ class PalmDrive(LeafSystem):
         self._desired = self.DeclareDiscreteState(BasicVector(list(self._drive.initial_desired)))
         self._motor_state = self.DeclareDiscreteState(2)
         self._joint_torque = self.DeclareDiscreteState(1)
-        self._memo = self.DeclareDiscreteState(2)
+        self._memo = self.DeclareDiscreteState(len(PalmDriveState._fields) - PALM_MEMO_START)
         self.DeclareStateOutputPort("desired_state", self._desired)
         self.DeclareStateOutputPort("motor_state", self._motor_state)
         self.DeclareStateOutputPort("joint_torque", self._joint_torque)
@@ -144,4 +144,4 @@ class PalmDrive(LeafSystem):
     def _write(self, discrete_state, new: PalmDriveState):
         discrete_state.set_value(self._desired, new[0:2])
         discrete_state.set_value(self._motor_state, new[2:4])
-        discrete_state.set_value(self._memo, new[4:6])
+        discrete_state.set_value(self._memo, new[PALM_MEMO_START:])

@@ -14,7 +14,9 @@ turning the fingers' closing directions towards each other. θ (motor rad) is 0 
 
 The motor integrates :mod:`hand_drake.hand.worm_drive` Eq. (2). The two movable fingers'
 inertia about the lobes rides with the motor, the rest of the measured palm torque
-(contact: the pinch squeezes the fingers' side faces together) loads it explicitly, and the
+(contact: the pinch squeezes the fingers' side faces together) loads it as measured over the
+last step, with the contact's stiffness implicit
+(:func:`~hand_drake.hand.worm_drive.contact_load`), and the
 stops at ψ = 0 and 180° enter implicitly (Eq. 3, also while braking onto them within a step:
 :func:`~hand_drake.hand.worm_drive.stop_load`). A stall within a step is located by the
 rotor's energy (:func:`~hand_drake.hand.worm_drive.stall_advance`).
@@ -25,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from hand_drake.hand.worm_drive import WormMotor, stall_advance, stop_load, worm_torque
+from hand_drake.hand.worm_drive import WormMotor, contact_load, contact_stiffness, stall_advance, stop_load, worm_torque
 
 
 class PalmDriveState(NamedTuple):
@@ -42,6 +44,13 @@ class PalmDriveState(NamedTuple):
     # The drive's memory (its "memo" group).
     psi_dot_prev: float  #: ψ̇ at the last update, rad/s.
     load_prev: float  #: the motor's resisting load at the last update, motor N·m (≥ 0).
+    external_prev: float = 0.0  #: the external palm torque at the last update, N·m.
+    #: The contact stiffness the wheel last met, N·m/rad (worm_drive.contact_stiffness).
+    stiffness: float = 0.0
+
+
+# PalmDriveState's fields from here on are the drive's memory (its "memo" group).
+PALM_MEMO_START = PalmDriveState._fields.index("psi_dot_prev")
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,6 +107,7 @@ def step_palm_drive(c: PalmDriveConstants, s: PalmDriveState, psi: float, psi_do
     tau = worm_torque(c.kp, c.kd, c.limit, s.wheel, s.wheel_dot, psi, psi_dot)
     # The part of the worm torque that did not go into accelerating the fingers.
     external = tau - c.inertia * (psi_dot - s.psi_dot_prev) / h
+    stiffness = contact_stiffness(s.stiffness, external, s.external_prev, h * s.wheel_dot, c.kp)
     torque = c.motor.limited_torque(torque_command)
     # A stall within the last step (worm_drive.stall_advance): back to where it stopped.
     load = 0.0
@@ -119,6 +129,9 @@ def step_palm_drive(c: PalmDriveConstants, s: PalmDriveState, psi: float, psi_do
         omega_new = c.motor.next_speed(omega, torque, (), stops)
     else:
         link_inertia = c.inertia / (ratio * ratio * eta)
-        omega_new = c.motor.next_speed(omega, torque, ((external, ratio),), (), link_inertia)
+        explicit, stops = [], []
+        contact_load(explicit, stops, external, stiffness, direction, h, ratio)
+        omega_new = c.motor.next_speed(omega, torque, explicit, stops, link_inertia)
     theta += h * omega_new
-    return PalmDriveState(c.psi_min + theta / ratio, omega_new / ratio, theta, omega_new, psi_dot, load), tau
+    return (PalmDriveState(c.psi_min + theta / ratio, omega_new / ratio, theta, omega_new, psi_dot, load, external,
+                           stiffness), tau)

@@ -23,11 +23,14 @@ aid the motion is dropped and the load can bring the motor to rest but not rever
 (a stalled motor under load stays put). Power flows motor → joint through the worm, so the
 motor feels R_i / (G_i η).
 
-Most loads enter (2) explicitly (measured over the last step): free links are light and
-the tactile pads compliant, so the motor–load loop is resolved at the plant step (for a
-pad contact ω_n h ≈ 0.3–1). A joint pressed onto its own mechanical stop is the exception:
-there the load is the stiff PD itself, known exactly, so it enters implicitly, with the
-joint frozen over the step::
+Loads enter (2) as measured over the last step: free links are light and the tactile
+pads compliant. A pad contact is still stiff enough (ω_n h ≈ 0.4 at a 0.875 ms step, ≈ 1
+at 1.75 ms) that a load read a step late lets a squeeze overshoot and, at 1.75 ms, hunt;
+so the rise the next step's wheel advance makes in a resisting contact's load, at the
+stiffness the last steps measured, is implicit too (:func:`contact_stiffness`,
+:func:`contact_load`; the finger drives use it for joint 2, the squeeze's joint). A joint
+pressed onto its own mechanical stop is implicit in full: there the load is the stiff PD
+itself, known exactly, with the joint frozen over the step::
 
     τ' = Kp (w + h ω'/G − q) + Kd (ω'/G − q̇)                                   (3)
 
