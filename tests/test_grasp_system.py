@@ -21,7 +21,11 @@ def test_default_cylindrical_grasp_lifts_and_holds(default_grasp):
     assert r["mode"] == "cylindrical" and r["object"] == "cylinder"
     assert r["lift_height_m"] >= LIFT_REQUIRED_M
     assert r["object_slip_m"] < SLIP_LIMIT_M
-    assert r["closure"]["stable"] and r["closure"]["method"] == "eq6"
+    # Eq. 6 alone, or with friction when its palm force F0 comes out negative: at the
+    # default spot F0 is within a few newtons of zero against link forces of 30-35 N, and
+    # the sensor noise's seed alone moves it from -2.4 to +2.7 N (seeds 1-6: three need the
+    # frictional test), so neither verdict is pinned.
+    assert r["closure"]["stable"] and r["closure"]["method"] in ("eq6", "eq6+lp")
     names = [p["name"] for p in r["primitives"]]
     assert names == ["plan", "reset", "preshape", "approach", "reach", "flex", "closure", "squeeze", "retract", "hold",
                      "finish"]

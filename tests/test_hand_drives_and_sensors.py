@@ -241,4 +241,3 @@ def test_the_contact_stiffness_is_the_load_s_rise_over_the_wheel_s_advance_and_l
     explicit, stops = [], []
     contact_load(explicit, stops, 0.5, 200.0, -1.0, 1.75e-3, 96.0)
     assert explicit == [(0.5, 96.0)] and stops == []
-

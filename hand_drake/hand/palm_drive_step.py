@@ -27,7 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from hand_drake.hand.worm_drive import WormMotor, contact_load, contact_stiffness, stall_advance, stop_load, worm_torque
+from hand_drake.hand.worm_drive import (
+    WormMotor, contact_load, contact_stiffness, stall_advance, stop_load, worm_torque)
 
 
 class PalmDriveState(NamedTuple):
