@@ -282,13 +282,15 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
     # the settling is for an object (the external torque), not for a joint that the
     # clutch could not accelerate as fast as the motor turned.
     a1, a2 = (v1 - v1_before) / h, (v2 - v2_before) / h
+    # Each worm torque's external part (contact, gravity): less what the links' measured
+    # acceleration took.
+    m11, m12, m22 = inertia
+    external1, external2 = tau1 - (m11 * a1 + m12 * a2), tau2 - (m12 * a1 + m22 * a2)
     if mode == ENGAGED and ((tau1 > tau_break and wd1 > 0.0)
                             or (tau1 < -rewind and wd1 < 0.0 and slip > SLIP_EPS)):
         sign = 1.0 if tau1 > 0.0 else -1.0
         mode = SLIPPING if sign > 0.0 else REWINDING
-        m11, m12, _ = inertia
-        external = sign * (tau1 - (m11 * a1 + m12 * a2))
-        settle = float(c.settle_updates) if external > 0.5 * (tau_break if sign > 0.0 else rewind) else 0.0
+        settle = float(c.settle_updates) if sign * external1 > 0.5 * (tau_break if sign > 0.0 else rewind) else 0.0
         settled_run = 0.0
         # Undo at most the wheel's own last two steps, never behind the last joint angle
         # known to be free of the object.
@@ -301,7 +303,7 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
     # A stall within the last step (worm_drive.stall_advance): the motor, and the
     # wheels it turns, back to where it stopped.
     torque = c.motor.limited_torque(torque_command)
-    load = _resisting_load(c, mode, omega, inertia, a1, a2, tau1, tau2, tau_break, rewind)
+    load = _resisting_load(c, mode, omega, external1, external2, tau_break, rewind)
     if omega != 0.0:
         sign = 1.0 if omega > 0.0 else -1.0
         advance = h * abs(omega)
@@ -315,8 +317,6 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
             omega = 0.0
 
     # Motor speed over the next step.
-    m11, m12, m22 = inertia
-    external1, external2 = tau1 - (m11 * a1 + m12 * a2), tau2 - (m12 * a1 + m22 * a2)
     stiffness2 = contact_stiffness(s.stiffness2, external2, s.external2_prev, h * s.w2_dot, c.kp2)
     omega_new = _motor_speed(c, mode, omega, torque, q1, q2, v1, v2, w1, w2, external1, external2,
                              stiffness2, tau_break, rewind, slip, inertia)
@@ -397,18 +397,17 @@ def step_clutch_drive(c: ClutchDriveConstants, s: ClutchState, q1: float, q2: fl
             tau1, tau2)
 
 
-def _resisting_load(c, mode, omega, inertia, a1, a2, tau1, tau2, tau_break, rewind) -> float:
+def _resisting_load(c, mode, omega, external1, external2, tau_break, rewind) -> float:
     """The load (motor N·m, ≥ 0) opposing the motor's motion over the last step: the
-    external part of each worm torque through its worm, or the clutch's friction.
-    ``inertia`` is the finger's (M11, M12, M22) now."""
+    external part of each worm torque (``external1``, ``external2``, N·m) through its
+    worm, or the clutch's friction."""
     if omega == 0.0:
         return 0.0
     sign = 1.0 if omega > 0.0 else -1.0
     eta = c.motor.efficiency
-    m11, m12, m22 = inertia
-    load = max(0.0, sign * (tau2 - (m12 * a1 + m22 * a2))) / (c.g2 * eta)
+    load = max(0.0, sign * external2) / (c.g2 * eta)
     if mode == ENGAGED:
-        load += max(0.0, sign * (tau1 - (m11 * a1 + m12 * a2))) / (c.g1 * eta)
+        load += max(0.0, sign * external1) / (c.g1 * eta)
     elif (mode == SLIPPING and sign > 0.0) or (mode == REWINDING and sign < 0.0):
         load += (tau_break if mode == SLIPPING else rewind) / (c.g1 * eta)
     return load
